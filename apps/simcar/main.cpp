@@ -1,0 +1,102 @@
+// simcar: the command-line tool. A thin driver: every number it prints is computed by the
+// library. Subcommands:
+//   simcar check      the component check values of the report (Nadal limits, friction
+//                     moments, derived parameters, Table 5.2-1, element breakpoints)
+//   simcar --version
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "simcar/simcar.hpp"
+
+namespace {
+
+using namespace simcar;
+
+int usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: simcar <command>\n"
+               "  check       print the component check values of the 1983 report\n"
+               "  --version   print the library version\n");
+  return to == stdout ? 0 : 2;
+}
+
+int check() {
+  const VehicleParams vp;
+  const DerivedVehicle d = derive(vp);
+  std::printf("simcar %s: component check values (loaded 100-ton hopper, App. C.4)\n\n", version_string());
+  std::printf("Derived parameters                         simcar        report\n");
+  std::printf("  body weight W_C, lb                    %10.0f       243,500\n", d.body_weight);
+  std::printf("  static wheel load V_static, lb         %10.1f        32,868\n", d.static_wheel_load);
+  std::printf("  MOM_1 = W_C R_CP / 2, lb in            %10.0f\n", d.roll_moment_centerplate);
+  std::printf("  MOM_2 = W_C L_SB / 2, lb in            %10.0f\n", d.roll_moment_sidebearer);
+  std::printf("  Phi_1, rad                             %10.3e      8.52e-04\n", d.roll_angle_centerplate);
+  std::printf("  Phi_2, rad                             %10.3e      3.04e-03\n", d.roll_angle_sidebearer);
+  std::printf("  Phi_3, rad                             %10.4f        0.0139\n\n", d.roll_angle_clearance);
+
+  std::printf("Wheel/rail (§3.3, flange angle 67 deg)     simcar        report\n");
+  const double delta = units::deg_to_rad(67.0);
+  for (double mu : {0.375, 0.5}) {
+    const double nadal = wheelrail::nadal_ratio(mu, delta);
+    std::printf("  mu %.3f: Nadal L/V                     %10.4f        %s\n", mu, nadal,
+                mu < 0.4 ? "1.0517" : "0.8521");
+    std::printf("  mu %.3f: Nadal force, lb               %10.0f        %s\n", mu, nadal * d.static_wheel_load,
+                mu < 0.4 ? "34,568" : "28,007");
+  }
+  const double mu = 0.375;
+  std::printf("  mu V, lb (mu 0.375)                    %10.0f        12,325\n", mu * d.static_wheel_load);
+  std::printf("  mu B W, lb in (mu 0.375)               %10.0f       733,367\n",
+              mu * vp.half_contact_distance * 2.0 * d.static_wheel_load);
+  std::printf("  P/W, Nadal for psi << 0                %10.2f          23.8\n\n",
+              wheelrail::nadal_negative_angle_axle_ratio(mu, delta));
+
+  std::printf("Table 5.2-1 balance elevation, in (2B = 58 in; report in brackets)\n");
+  std::printf("  curve    15 mph           20 mph           25 mph\n");
+  const double report[3][3] = {{0.761, 1.353, 2.114}, {1.522, 2.706, 4.059}, {2.283, 4.059, 6.342}};
+  const double curves[3] = {5.0, 10.0, 15.0};
+  for (int i = 0; i < 3; ++i) {
+    std::printf("  %2.0f deg", curves[i]);
+    for (int j = 0; j < 3; ++j) {
+      const double e = track::balance_superelevation(curves[i], units::mph_to_in_s(15.0 + 5.0 * j), 58.0, vp.gravity);
+      std::printf("  %6.3f [%5.3f]", e, report[i][j]);
+    }
+    std::printf("\n");
+  }
+  std::printf("  (the report's 4.059 for 10 deg at 25 mph repeats the 15 deg / 20 mph entry)\n\n");
+
+  const suspension::Elements e = suspension::make_elements(vp);
+  std::printf("Suspension breakpoints (App. B.3)\n");
+  std::printf("  lateral spring at gib clearance, lb    %10.0f\n", suspension::lateral_spring(e, vp.gib_clearance).value);
+  std::printf("  spring group free at extension, in     %10.2f  (force increment %.0f lb)\n",
+              vp.spring_static_deflection, suspension::vertical_spring(e, vp.spring_static_deflection).value);
+  std::printf("  spring group solid at compression, in  %10.2f  (force increment %.0f lb)\n",
+              vp.spring_travel_to_solid, suspension::vertical_spring(e, -vp.spring_travel_to_solid).value);
+  std::printf("  snubber saturates at rate, in/s        %10.2f\n", vp.snubber_friction_up / (0.5 * vp.snubber_slope));
+  std::printf("  tramming torque at Psi_NT, lb in       %10.0f\n",
+              suspension::tramming_torque(e, vp.tram_clearance_angle).value);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc < 2) return usage(stderr);
+    const std::string cmd = argv[1];
+    if (cmd == "check") return check();
+    if (cmd == "--version") {
+      std::printf("simcar %s\n", version_string());
+      return 0;
+    }
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") return usage(stdout);
+    std::fprintf(stderr, "simcar: unknown command '%s'\n", cmd.c_str());
+    return usage(stderr);
+  } catch (const simcar::InputError& ex) {
+    std::fprintf(stderr, "simcar: input error: %s\n", ex.what());
+    return 2;
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "simcar: error: %s\n", ex.what());
+    return 1;
+  }
+}

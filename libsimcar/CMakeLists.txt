@@ -1,0 +1,37 @@
+# libsimcar: the library. Public headers under include/simcar/, grouped by concern
+# (params, wheelrail, suspension, track); compiled sources under src/.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp" @ONLY)
+
+add_library(simcar
+  src/version.cpp
+)
+add_library(simcar::simcar ALIAS simcar)
+target_compile_features(simcar PUBLIC cxx_std_17)
+target_include_directories(simcar PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(simcar PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME simcar)
+target_compile_definitions(simcar PRIVATE SIMCAR_VERSION_STRING="${PROJECT_VERSION}")
+simcar_set_warnings(simcar)
+
+# installation and the CMake package: find_package(simcar CONFIG), target simcar::simcar
+install(TARGETS simcar EXPORT simcarTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/simcar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp"
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/simcar)
+set(SIMCAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/simcar)
+install(EXPORT simcarTargets NAMESPACE simcar:: DESTINATION ${SIMCAR_CMAKE_DIR})
+configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/simcarConfig.cmake.in"
+  "${CMAKE_CURRENT_BINARY_DIR}/simcarConfig.cmake" INSTALL_DESTINATION ${SIMCAR_CMAKE_DIR})
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/simcarConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/simcarConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/simcarConfigVersion.cmake" DESTINATION ${SIMCAR_CMAKE_DIR})

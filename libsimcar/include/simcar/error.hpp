@@ -1,0 +1,58 @@
+#pragma once
+/// \file error.hpp
+/// The exceptions simcar throws. Every message names what was wrong, the value it had and
+/// what is allowed, so that a user can fix an input without reading the source.
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace simcar {
+
+/// A parameter, scenario field or argument outside what the model allows.
+class InputError : public std::invalid_argument {
+ public:
+  InputError(std::string field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+  /// The name (or dotted path) of the offending field.
+  const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
+};
+
+namespace detail {
+inline std::string format_number(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+}  // namespace detail
+
+/// Throws InputError unless lo <= value <= hi (and value is finite). `unit` is printed after
+/// the numbers; pass "" for dimensionless fields.
+inline void require_in_range(const std::string& field, double value, double lo, double hi,
+                             const std::string& unit) {
+  if (std::isfinite(value) && value >= lo && value <= hi) return;
+  const std::string u = unit.empty() ? "" : " " + unit;
+  throw InputError(field, "value " + detail::format_number(value) + u + " is outside the allowed range [" +
+                              detail::format_number(lo) + ", " + detail::format_number(hi) + "]" + u);
+}
+
+/// Throws InputError unless value > 0 (and finite).
+inline void require_positive(const std::string& field, double value, const std::string& unit) {
+  if (std::isfinite(value) && value > 0.0) return;
+  const std::string u = unit.empty() ? "" : " " + unit;
+  throw InputError(field, "value " + detail::format_number(value) + u + " must be a finite number > 0");
+}
+
+/// Throws InputError unless value >= 0 (and finite).
+inline void require_non_negative(const std::string& field, double value, const std::string& unit) {
+  if (std::isfinite(value) && value >= 0.0) return;
+  const std::string u = unit.empty() ? "" : " " + unit;
+  throw InputError(field, "value " + detail::format_number(value) + u + " must be a finite number >= 0");
+}
+
+}  // namespace simcar

@@ -1,0 +1,70 @@
+#pragma once
+/// \file wheelrail.hpp
+/// Wheel/rail parameters of the approximate law of §3.3 (App. C.4 "Rail Wheel Parameters"),
+/// and the named profile variants of §3.4 / SPEC §3.
+
+#include <string>
+
+#include "simcar/error.hpp"
+#include "simcar/units.hpp"
+
+namespace simcar {
+
+struct WheelRailParams {
+  double cone_angle = 0.05;              ///< alpha, rad: tread cone semi-angle (effective conicity)
+  double longitudinal_creep_coefficient = 1.96e6;  ///< F11, lb (at V_static)
+  double lateral_creep_coefficient = 1.83e6;       ///< F22, lb (at V_static; scales as R^(2/3))
+  double friction = 0.375;               ///< mu, tread friction coefficient
+  double flange_angle_deg = 67.0;        ///< delta, deg: maximum flange angle
+  double flange_lead_stiffness = 1.0e6;  ///< K_LEAD, lb/in: slope of the flange force (Fig. 3.3-1)
+  /// CR at the reference gauge, in: lateral play of a centred wheelset to flange contact.
+  double semi_clearance_at_reference_gauge = 0.325;
+  double reference_gauge = 56.5;         ///< in: the gauge at which CR = semi_clearance_at_reference_gauge
+
+  /// §3.3: new AAR 1:20 wheel on new 132 lb/yd AREA rail (the study's default).
+  static WheelRailParams new_wheels() { return WheelRailParams{}; }
+  /// §3.4.3 / SPEC §3: worn CNA wheel on side-worn rail, as measured at 57.5 in gauge.
+  static WheelRailParams worn_wide_gauge() {
+    WheelRailParams w;
+    w.cone_angle = 0.071;
+    return w;
+  }
+  /// §3.4.3 / SPEC §3: worn CNA wheel on side-worn rail at standard gauge (also the Starr
+  /// comparison of chapter 4).
+  static WheelRailParams worn_standard_gauge() {
+    WheelRailParams w;
+    w.cone_angle = 0.18;
+    return w;
+  }
+
+  /// Semi-clearance CR of a wheelset in a track of `gauge_in`: CR grows by half of every inch
+  /// of extra gauge (App. B.3.7, SPEC §5).
+  double semi_clearance(double gauge_in) const {
+    return semi_clearance_at_reference_gauge + 0.5 * (gauge_in - reference_gauge);
+  }
+};
+
+/// Calls `v(name, field, unit, lo, hi)` for every wheel/rail parameter.
+template <class Visitor>
+void visit_fields(WheelRailParams& p, Visitor&& v) {
+  v("cone_angle", p.cone_angle, "rad", 0.0, 0.5);
+  v("longitudinal_creep_coefficient", p.longitudinal_creep_coefficient, "lb", 1.0, 1e9);
+  v("lateral_creep_coefficient", p.lateral_creep_coefficient, "lb", 1.0, 1e9);
+  v("mu", p.friction, "", 1e-3, 1.5);
+  v("flange_angle_deg", p.flange_angle_deg, "deg", 45.0, 85.0);
+  v("flange_lead_stiffness", p.flange_lead_stiffness, "lb/in", 1.0, 1e12);
+  v("semi_clearance_at_reference_gauge", p.semi_clearance_at_reference_gauge, "in", 0.0, 3.0);
+  v("reference_gauge", p.reference_gauge, "in", 50.0, 70.0);
+}
+
+/// Throws InputError ("wheel_rail.<name>") for a field outside its bounds. The flange angle
+/// must also keep mu tan(delta) < 1 wherever the negative-angle Nadal value is asked for; that
+/// check lives with that function.
+inline void validate(const WheelRailParams& p) {
+  WheelRailParams copy = p;
+  visit_fields(copy, [](const char* name, double& value, const char* unit, double lo, double hi) {
+    require_in_range(std::string("wheel_rail.") + name, value, lo, hi, unit);
+  });
+}
+
+}  // namespace simcar

@@ -1,0 +1,39 @@
+# tests/: one test file per component header, the packaging test, and smoke runs of the
+# programs. All run through CTest:  ctest --test-dir build --output-on-failure
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_executable(simcar_tests
+  test_main.cpp
+  test_params.cpp
+  test_wheelrail.cpp
+  test_suspension.cpp
+  test_track.cpp
+)
+target_link_libraries(simcar_tests PRIVATE simcar::simcar Catch2::Catch2)
+simcar_set_warnings(simcar_tests)
+catch_discover_tests(simcar_tests)
+
+# smoke runs of the programs a user starts first
+if(TARGET simcar_cli)
+  add_test(NAME app.check COMMAND simcar_cli check)
+  add_test(NAME app.version COMMAND simcar_cli --version)
+  add_test(NAME app.unknown_command COMMAND simcar_cli frobnicate)
+  set_tests_properties(app.unknown_command PROPERTIES WILL_FAIL TRUE)
+endif()
+if(TARGET wheelset_characteristics)
+  add_test(NAME example.wheelset_characteristics
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:wheelset_characteristics>
+            -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/characteristics
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_characteristics.cmake)
+endif()
+
+# the packaging test: install into a temporary prefix and build an outside project against it
+add_test(NAME packaging.find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging
+    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer
+    -DBUILD_TYPE=$<CONFIG>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run.cmake)
+set_tests_properties(packaging.find_package PROPERTIES TIMEOUT 600)
