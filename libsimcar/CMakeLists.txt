@@ -5,11 +5,20 @@ include(CMakePackageConfigHelpers)
 
 configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp" @ONLY)
 
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.71 REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+
 add_library(simcar
   src/version.cpp
+  src/model/vehicle.cpp
+  src/model/linear.cpp
+  src/integrate/steady.cpp
+  src/integrate/simulate.cpp
 )
 add_library(simcar::simcar ALIAS simcar)
 target_compile_features(simcar PUBLIC cxx_std_17)
+target_link_libraries(simcar PUBLIC Eigen3::Eigen Boost::headers PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(simcar PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
@@ -17,6 +26,11 @@ target_include_directories(simcar PUBLIC
 set_target_properties(simcar PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME simcar)
 target_compile_definitions(simcar PRIVATE SIMCAR_VERSION_STRING="${PROJECT_VERSION}")
 simcar_set_warnings(simcar)
+# GCC 12 reports a false "may be used uninitialized" inside odeint's copies of Eigen
+# fixed-size states (third-party headers, instantiated here)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/integrate/simulate.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 
 # installation and the CMake package: find_package(simcar CONFIG), target simcar::simcar
 install(TARGETS simcar EXPORT simcarTargets

@@ -22,6 +22,13 @@ class InputError : public std::invalid_argument {
   std::string field_;
 };
 
+/// A numerical failure of a run: a solver that does not converge, a non-finite or unphysical
+/// state. The message names the time, the distance and the equation or element.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 namespace detail {
 inline std::string format_number(double v) {
   std::ostringstream s;

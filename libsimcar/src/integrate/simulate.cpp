@@ -1,0 +1,277 @@
+// The three integrators: see simcar/integrate/simulate.hpp.
+#include "simcar/integrate/simulate.hpp"
+
+#include <Eigen/Dense>
+#include <boost/numeric/odeint.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen.hpp>
+#include <cmath>
+#include <string>
+
+#include "simcar/error.hpp"
+#include "simcar/model/linear.hpp"
+#include "simcar/units.hpp"
+
+namespace simcar::integrate {
+
+using model::Coords;
+using model::InputVector;
+using model::kBodyDof;
+using model::kDof;
+using model::kStates;
+using model::State;
+
+std::string to_string(Integrator i) {
+  switch (i) {
+    case Integrator::full: return "full";
+    case Integrator::reduced_lagged: return "reduced-lagged";
+    case Integrator::reduced_newton: return "reduced-newton";
+  }
+  return "?";
+}
+
+Integrator integrator_from_string(const std::string& name) {
+  if (name == "full") return Integrator::full;
+  if (name == "reduced-lagged") return Integrator::reduced_lagged;
+  if (name == "reduced-newton") return Integrator::reduced_newton;
+  throw InputError("integrator", "'" + name + "' is not one of full, reduced-lagged, reduced-newton");
+}
+
+namespace {
+
+InputVector input_vector(const track::Inputs& in) {
+  const auto a = in.vector();
+  InputVector u;
+  for (int i = 0; i < model::kInputs; ++i) u[i] = a[i];
+  return u;
+}
+
+// fails the run, naming where
+[[noreturn]] void fail(const Course& c, double t, const std::string& what) {
+  throw NumericalError("at t = " + detail::format_number(t) + " s, distance " +
+                       detail::format_number(units::in_to_ft(c.distance(t))) + " ft: " + what);
+}
+
+void require_finite(const Course& c, double t, const State& x) {
+  if (x.allFinite()) return;
+  int k = 0;
+  for (; k < kStates; ++k)
+    if (!std::isfinite(x[k])) break;
+  fail(c, t, "state " + std::to_string(k + 1) + " is not finite (the run diverged)");
+}
+
+// calls the observer with a freshly evaluated workspace
+struct Emitter {
+  const model::Model& m;
+  const Course& course;
+  const Observer& observe;
+  model::Data d;
+  void operator()(double t, const State& x) {
+    require_finite(course, t, x);
+    const track::Inputs in = course.inputs(t);
+    model::evaluate(m, x, input_vector(in), d);
+    observe(Sample{t, course.distance(t), x, d, in});
+  }
+};
+
+RunStats run_full(const model::Model& m, const Course& course, const Settings& s, double duration, State x,
+                  Emitter& emit) {
+  namespace odeint = boost::numeric::odeint;
+  using Stepper = odeint::runge_kutta_dopri5<State, double, State, double, odeint::vector_space_algebra>;
+  RunStats st;
+  model::Data d;
+  auto system = [&](const State& xs, State& dxdt, double t) {
+    model::derivative(m, xs, input_vector(course.inputs(t)), d, dxdt);
+    ++st.evaluations;
+  };
+  auto observer = [&](const State& xs, double t) { emit(t, xs); };
+  st.steps = static_cast<long>(odeint::integrate_const(
+      odeint::make_dense_output(s.absolute_tolerance, s.relative_tolerance, Stepper()), system, x, 0.0, duration,
+      s.dt, observer));
+  st.simulated_time = duration;
+  return st;
+}
+
+// the reduced model's x_1 rates: body q', body q'', truck q' (= x_2)
+State reduced_rates(const model::Model& m, const State& x, const InputVector& u, model::Data& d) {
+  State r;
+  model::derivative(m, x, u, d, r);
+  for (int k = kBodyDof; k < kDof; ++k) r[2 * k + 1] = 0.0;  // truck velocities are algebraic
+  return r;
+}
+
+RunStats run_reduced_lagged(const model::Model& m, const Course& course, const Settings& s, double duration,
+                            State x, Emitter& emit) {
+  RunStats st;
+  model::Data d;
+  // F22: the truck equations' dependence on the truck velocities in the linear model
+  const model::Linearization lin = model::linearize(m);
+  Eigen::Matrix<double, model::kTruckDof, model::kTruckDof> f22;
+  for (int i = 0; i < model::kTruckDof; ++i)
+    for (int j = 0; j < model::kTruckDof; ++j)
+      f22(i, j) = lin.F(2 * (kBodyDof + i) + 1, 2 * (kBodyDof + j) + 1) * m.mass[kBodyDof + i];
+  const Eigen::PartialPivLU<decltype(f22)> f22_lu(f22);
+  const long n = std::lround(duration / s.dt);
+  InputVector u0 = input_vector(course.inputs(0.0));
+  emit(0.0, x);
+  for (long i = 0; i < n; ++i) {
+    const double t1 = (i + 1) * s.dt;
+    const InputVector u1 = input_vector(course.inputs(t1));
+    const State rate0 = reduced_rates(m, x, u0, d);  // x_1'(n)
+    // x_2,n+1 = x_2,n - F22^-1 Q_T(x_1,n, x_2,n, u_n+1)
+    model::evaluate(m, x, u1, d);
+    const Eigen::Matrix<double, model::kTruckDof, 1> q_t = d.generalized_force.tail<model::kTruckDof>();
+    const Eigen::Matrix<double, model::kTruckDof, 1> dx2 = f22_lu.solve(q_t);
+    State x_mid = x;
+    for (int k = 0; k < model::kTruckDof; ++k) x_mid[2 * (kBodyDof + k) + 1] -= dx2[k];
+    const State rate1 = reduced_rates(m, x_mid, u1, d);  // x_1'(n+1) from x_1,n, x_2,n+1, u_n+1
+    st.evaluations += 3;
+    State xn = x + 0.5 * s.dt * (rate0 + rate1);
+    for (int k = kBodyDof; k < kDof; ++k) xn[2 * k + 1] = x_mid[2 * k + 1];
+    x = xn;
+    u0 = u1;
+    ++st.steps;
+    emit(t1, x);
+  }
+  st.simulated_time = n * s.dt;
+  return st;
+}
+
+// The coupled trapezoidal / algebraic step of reduced-newton.
+class NewtonStepper {
+ public:
+  NewtonStepper(const model::Model& m, double dt) : m_(m), h_(dt) {
+    const model::Linearization lin = model::linearize(m);
+    for (int k = 0; k < kDof; ++k) {
+      // truck residuals in velocity units: Q_k over the linear damping of its own velocity
+      const double c = std::fabs(lin.F(2 * k + 1, 2 * k + 1)) * m.mass[k];
+      scale_[k] = c > 0.0 ? 1.0 / c : h_ / m.mass[k];
+      weight_[2 * k] = 1e-9;      // in or rad
+      weight_[2 * k + 1] = 1e-6;  // in/s or rad/s
+    }
+  }
+
+  // advances x (at t, inputs u0, rates rate0) to t + h with inputs u1
+  void step(const Course& course, double t, State& x, const InputVector& u1, RunStats& st) {
+    const State x0 = x;
+    const State rate0 = reduced_rates(m_, x0, u0_, d_);
+    ++st.evaluations;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      const bool inertia = attempt == 2;
+      if (attempt > 0 || !have_jacobian_ || inertia != jacobian_inertia_) form_jacobian(x0, rate0, x, u1, inertia, st);
+      State z = x;
+      bool ok = false;
+      double previous = INFINITY;
+      // attempt 0: modified Newton (the last Jacobian); then full Newton, which a piecewise-
+      // linear system needs where an element changes segment during the iteration
+      for (int it = 0; it < 20; ++it) {
+        if (attempt > 0 && it > 0) form_jacobian(x0, rate0, z, u1, inertia, st);
+        const State r = residual(x0, rate0, z, u1, inertia);
+        ++st.evaluations;
+        State dz = lu_.solve(-r);
+        if (!dz.allFinite()) break;
+        if (attempt > 0) {  // damped: backtrack until the residual falls (segments can make Newton cycle)
+          const double r0 = r.norm();
+          for (int b = 0; b < 12 && residual(x0, rate0, z + dz, u1, inertia).norm() > r0; ++b) dz *= 0.5;
+          st.evaluations += 1;
+        }
+        z += dz;
+        const double size = dz.cwiseAbs().cwiseQuotient(weight_ + 1e-10 * z.cwiseAbs()).maxCoeff();
+        if (size <= 1.0) {
+          ok = true;
+          break;
+        }
+        if (attempt == 0 && it > 2 && size > 0.5 * previous) break;  // slow: refresh the Jacobian
+        previous = size;
+      }
+      if (ok) {
+        x = z;
+        u0_ = u1;
+        if (inertia) ++st.fallback_steps;
+        return;
+      }
+    }
+    fail(course, t + h_, "reduced-newton: the step's Newton iteration did not converge");
+  }
+
+  void start(const InputVector& u0) { u0_ = u0; }
+
+ private:
+  State residual(const State& x0, const State& rate0, const State& z, const InputVector& u1, bool inertia) {
+    State rate1;
+    model::derivative(m_, z, u1, d_, rate1);
+    State r;
+    for (int k = 0; k < kDof; ++k) {
+      r[2 * k] = z[2 * k] - x0[2 * k] - 0.5 * h_ * (x0[2 * k + 1] + z[2 * k + 1]);
+      if (k < kBodyDof) {
+        r[2 * k + 1] = z[2 * k + 1] - x0[2 * k + 1] - 0.5 * h_ * (rate0[2 * k + 1] + rate1[2 * k + 1]);
+      } else {
+        double q = d_.generalized_force[k];
+        if (inertia) q -= m_.mass[k] * (z[2 * k + 1] - x0[2 * k + 1]) / h_;
+        r[2 * k + 1] = scale_[k] * q;
+      }
+    }
+    return r;
+  }
+
+  void form_jacobian(const State& x0, const State& rate0, const State& z, const InputVector& u1, bool inertia,
+                     RunStats& st) {
+    const State r = residual(x0, rate0, z, u1, inertia);
+    Eigen::Matrix<double, kStates, kStates> J;
+    for (int j = 0; j < kStates; ++j) {
+      State zp = z;
+      const double hj = 1e-7 * std::max(j % 2 == 0 ? 1e-2 : 1.0, std::fabs(z[j]));
+      zp[j] += hj;
+      J.col(j) = (residual(x0, rate0, zp, u1, inertia) - r) / hj;
+    }
+    st.evaluations += kStates + 1;
+    ++st.jacobians;
+    lu_.compute(J);
+    have_jacobian_ = lu_.rank() == kStates;
+    jacobian_inertia_ = inertia;
+  }
+
+  const model::Model& m_;
+  double h_;
+  model::Data d_;
+  InputVector u0_ = InputVector::Zero();
+  Coords scale_;
+  State weight_;
+  Eigen::FullPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
+  bool have_jacobian_ = false;
+  bool jacobian_inertia_ = false;
+};
+
+RunStats run_reduced_newton(const model::Model& m, const Course& course, const Settings& s, double duration,
+                            State x, Emitter& emit) {
+  RunStats st;
+  NewtonStepper stepper(m, s.dt);
+  stepper.start(input_vector(course.inputs(0.0)));
+  const long n = std::lround(duration / s.dt);
+  emit(0.0, x);
+  for (long i = 0; i < n; ++i) {
+    const double t1 = (i + 1) * s.dt;
+    stepper.step(course, i * s.dt, x, input_vector(course.inputs(t1)), st);
+    ++st.steps;
+    emit(t1, x);
+  }
+  st.simulated_time = n * s.dt;
+  return st;
+}
+
+}  // namespace
+
+RunStats simulate(const model::Model& m, const Course& course, const Settings& s, double duration, const State& x0,
+                  const Observer& observe) {
+  require_in_range("dt_s", s.dt, 1e-7, 1.0, "s");
+  require_in_range("duration_s", duration, 0.0, 1e6, "s");
+  if (course.track == nullptr) throw InputError("track", "the course has no track");
+  Emitter emit{m, course, observe, {}};
+  switch (s.method) {
+    case Integrator::full: return run_full(m, course, s, duration, x0, emit);
+    case Integrator::reduced_lagged: return run_reduced_lagged(m, course, s, duration, x0, emit);
+    case Integrator::reduced_newton: return run_reduced_newton(m, course, s, duration, x0, emit);
+  }
+  return {};
+}
+
+}  // namespace simcar::integrate

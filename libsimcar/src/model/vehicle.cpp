@@ -1,0 +1,195 @@
+// The assembly of the vehicle (App. B.2, B.3): see simcar/model/vehicle.hpp.
+#include "simcar/model/vehicle.hpp"
+
+#include <cmath>
+
+#include "simcar/error.hpp"
+
+namespace simcar::model {
+
+Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double speed_in_s, double semi_clearance_in) {
+  require_in_range("speed_in_s", speed_in_s, 1.0, 3000.0, "in/s");
+  require_in_range("semi_clearance_in", semi_clearance_in, 0.0, 5.0, "in");
+  Model m;
+  m.vehicle = vp;
+  m.wheel_rail = wp;
+  m.law = wheelrail::make_law(vp, wp);  // validates both
+  m.elements = suspension::make_elements(vp);
+  m.derived = derive(vp);
+  m.speed = speed_in_s;
+  m.nominal_semi_clearance = semi_clearance_in;
+  m.truck_x = {vp.truck_semi_spacing, -vp.truck_semi_spacing};
+  m.truck_sign = {1.0, -1.0};
+  m.axle_offset = {vp.half_wheelbase, -vp.half_wheelbase, vp.half_wheelbase, -vp.half_wheelbase};
+
+  // App. B.2: the diagonal mass matrix
+  Coords& M = m.mass;
+  M[body_lateral] = vp.body_mass;
+  M[body_vertical] = vp.body_mass;
+  M[body_roll] = vp.body_roll_inertia;
+  M[body_pitch] = vp.body_pitch_inertia;
+  M[body_yaw] = vp.body_yaw_inertia;
+  M[body_twist] = vp.body_twist_modal_inertia;
+  M[body_vertical_bending] = vp.body_vertical_bending_modal_mass;
+  M[body_lateral_bending] = vp.body_lateral_bending_modal_mass;
+  for (int t = 0; t < 2; ++t) {
+    const double a = vp.half_wheelbase, w = vp.spring_group_semi_spacing;
+    M[truck_lateral(t)] = 2.0 * vp.sideframe_mass + 2.0 * vp.wheelset_mass;
+    M[truck_yaw(t)] = vp.bolster_yaw_inertia + 2.0 * w * w * vp.sideframe_mass + 2.0 * vp.wheelset_yaw_inertia;
+    M[truck_sideframe_yaw(t)] = 2.0 * vp.sideframe_yaw_inertia + 2.0 * a * a * vp.wheelset_mass;
+    M[bolster_roll(t)] = vp.bolster_roll_inertia;
+  }
+
+  // App. B.3.1-B.3.6: the local coordinates' dependence on the coordinates
+  ConnectionMatrix& C = m.geometry;
+  const double ht = vp.cg_height_above_centerplate, wsg = vp.spring_group_semi_spacing;
+  for (int t = 0; t < 2; ++t) {
+    const double x = m.truck_x[t], s = m.truck_sign[t];
+    // B.3.2 y_local = y_C + H_T phi_C + X psi_C + s H_T G_x xi_x + G_z xi_z - y_T (+ H_SG phi_T)
+    const int lat = truck_connection(t, c_lateral);
+    C(lat, body_lateral) = 1.0;
+    C(lat, body_roll) = ht;
+    C(lat, body_yaw) = x;
+    C(lat, body_twist) = s * ht * vp.twist_mode_at_truck;
+    C(lat, body_lateral_bending) = vp.lateral_bending_mode_at_truck;
+    C(lat, truck_lateral(t)) = -1.0;
+    // B.3.3 z_local(R,L) = z_C - X theta_C + G_y xi_y -+ W_SG (phi_BT - phi_T) - z_T
+    for (int side = 0; side < 2; ++side) {
+      const int v = truck_connection(t, side == 0 ? c_vertical_right : c_vertical_left);
+      C(v, body_vertical) = 1.0;
+      C(v, body_pitch) = -x;
+      C(v, body_vertical_bending) = vp.vertical_bending_mode_at_truck;
+      C(v, bolster_roll(t)) = side == 0 ? -wsg : wsg;
+    }
+    // B.3.4 phi_R = phi_C + s G_x xi_x - phi_BT
+    const int roll = truck_connection(t, c_roll);
+    C(roll, body_roll) = 1.0;
+    C(roll, body_twist) = s * vp.twist_mode_at_truck;
+    C(roll, bolster_roll(t)) = -1.0;
+    // B.3.5 psi_local = psi_C + s G'_z xi_z - psi_T
+    const int yaw = truck_connection(t, c_yaw);
+    C(yaw, body_yaw) = 1.0;
+    C(yaw, body_lateral_bending) = s * vp.lateral_bending_slope_at_truck;
+    C(yaw, truck_yaw(t)) = -1.0;
+    // B.3.6 psi_rel = psi_T - gamma_T
+    const int tram = truck_connection(t, c_tram);
+    C(tram, truck_yaw(t)) = 1.0;
+    C(tram, truck_sideframe_yaw(t)) = -1.0;
+  }
+  for (int i = 0; i < 4; ++i) {
+    const int t = i / 2;
+    // B.3.1 y_i = y_T + a_i gamma_T (- a_i kappa X_T - y_Ri); psi_i = psi_T (- kappa (X_T + a_i))
+    C(axle_lateral_connection(i), truck_lateral(t)) = 1.0;
+    C(axle_lateral_connection(i), truck_sideframe_yaw(t)) = m.axle_offset[i];
+    C(axle_yaw_connection(i), truck_yaw(t)) = 1.0;
+  }
+
+  // the track's part of each local coordinate; kappa = psi_R / L_T and v/R = Delta V / B
+  ConnectionInputMatrix& P = m.input_position;
+  ConnectionInputMatrix& Pr = m.input_rate;
+  const double hsg = vp.bolster_height;
+  for (int t = 0; t < 2; ++t) {
+    P(truck_connection(t, c_lateral), u_roll(t)) = hsg;  // B.3.2: + H_SG phi_T
+    Pr(truck_connection(t, c_lateral), u_roll_rate(t)) = hsg;
+    for (int side = 0; side < 2; ++side) {  // B.3.3: +- W_SG phi_T - z_T
+      const int k = truck_connection(t, side == 0 ? c_vertical_right : c_vertical_left);
+      const double w = side == 0 ? wsg : -wsg;
+      P(k, u_roll(t)) = w;
+      P(k, u_heave(t)) = -1.0;
+      Pr(k, u_roll_rate(t)) = w;
+      Pr(k, u_heave_rate(t)) = -1.0;
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    const double a = m.axle_offset[i], xt = m.truck_x[i / 2], lt = vp.truck_semi_spacing;
+    P(axle_lateral_connection(i), u_truck_yaw) = -a * xt / lt;
+    P(axle_lateral_connection(i), u_align(i)) = -1.0;
+    // the lateral creepage uses the wheelset's own velocity (B.3.1: y_A1' = y_A' + A gamma_A')
+    P(axle_yaw_connection(i), u_truck_yaw) = -(xt + a) / lt;
+    Pr(axle_yaw_connection(i), u_rail_speed_difference) = 1.0 / vp.half_contact_distance;  // + v/R
+  }
+
+  // App. B.2 linear generalised forces
+  const double wc_ht = m.derived.body_weight * ht, gx = vp.twist_mode_at_truck;
+  m.external_stiffness[body_roll] = wc_ht;  // T_GA + T_GB, T_G = W_C H_T (phi_C +- G_x xi_x)/2
+  m.external_stiffness[body_twist] =
+      wc_ht * gx * gx - vp.body_twist_modal_inertia * vp.twist_frequency * vp.twist_frequency;  // G_x (T_GA - T_GB)
+  m.external_stiffness[body_vertical_bending] =
+      -vp.body_vertical_bending_modal_mass * vp.vertical_bending_frequency * vp.vertical_bending_frequency;
+  m.external_stiffness[body_lateral_bending] =
+      -vp.body_lateral_bending_modal_mass * vp.lateral_bending_frequency * vp.lateral_bending_frequency;
+  m.external_input(body_lateral, u_unbalance) = -vp.body_mass * vp.gravity;  // -F_yC = -M_C g eps
+  for (int t = 0; t < 2; ++t)  // -F_GT = -2 g (M_W + M_S) eps
+    m.external_input(truck_lateral(t), u_unbalance) = -2.0 * vp.gravity * (vp.wheelset_mass + vp.sideframe_mass);
+  return m;
+}
+
+void evaluate(const Model& m, const State& x, const InputVector& u, Data& d) {
+  const VehicleParams& vp = m.vehicle;
+  const suspension::Elements& el = m.elements;
+  const double hsg = vp.bolster_height, wsg = vp.spring_group_semi_spacing, v = m.speed;
+  Coords q, qd;
+  for (int k = 0; k < kDof; ++k) {
+    q[k] = x[2 * k];
+    qd[k] = x[2 * k + 1];
+  }
+  d.local.noalias() = m.geometry * q + m.input_position * u;
+  d.local_rate.noalias() = m.geometry * qd + m.input_rate * u;
+  for (int i = 0; i < 4; ++i) d.semi_clearance[i] = m.nominal_semi_clearance + 0.5 * u[u_gauge(i)];  // B.3.7 CR_i
+
+  // suspension forces (App. B.3.2-B.3.6)
+  ConnectionVector& f = d.force;
+  for (int t = 0; t < 2; ++t) {
+    const int lat = truck_connection(t, c_lateral);
+    f[lat] = suspension::lateral_spring(el, d.local[lat]).value + suspension::lateral_damper(el, d.local_rate[lat]).value;
+    d.truck_lateral_force[t] = f[lat];
+    for (Connection c : {c_vertical_right, c_vertical_left}) {
+      const int k = truck_connection(t, c);
+      f[k] = suspension::vertical_spring(el, d.local[k]).value + suspension::snubber(el, d.local_rate[k]).value;
+    }
+    const int roll = truck_connection(t, c_roll), yaw = truck_connection(t, c_yaw), tram = truck_connection(t, c_tram);
+    f[roll] = suspension::roll_moment(el, d.local[roll]).value;
+    f[yaw] = suspension::centerplate_friction(el, d.local_rate[yaw]).value;
+    f[tram] = suspension::tramming_torque(el, d.local[tram]).value;
+  }
+
+  // App. B.2.6 wheel loads: equalization (both wheels of a side carry the same load) and the
+  // truck's vertical and roll balance about the rails:
+  //   -F_zL - F_zR = 2 dV_L + 2 dV_R
+  //   H_SG (F_yT - F_GT) + W_SG (F_zR - F_zL) = 2B (dV_L - dV_R)
+  const double eps = u[u_unbalance];
+  const double f_g = -m.external_input(truck_lateral(0), u_unbalance) * eps;  // B.3.2 F_GT = 2 g (M_W + M_S) eps
+  const double two_b = 2.0 * vp.half_contact_distance;
+  for (int t = 0; t < 2; ++t) {
+    const double fzr = f[truck_connection(t, c_vertical_right)], fzl = f[truck_connection(t, c_vertical_left)];
+    const double sum = -(fzl + fzr) / 2.0;  // dV_L + dV_R
+    const double diff = (hsg * (d.truck_lateral_force[t] - f_g) + wsg * (fzr - fzl)) / two_b;  // dV_L - dV_R
+    d.load_left[t] = m.derived.static_wheel_load + 0.5 * (sum + diff);
+    d.load_right[t] = m.derived.static_wheel_load + 0.5 * (sum - diff);
+  }
+
+  // §3.3 wheel/rail forces of each axle
+  for (int i = 0; i < 4; ++i) {
+    const int t = i / 2;
+    wheelrail::WheelsetState w;
+    w.y = d.local[axle_lateral_connection(i)];
+    w.psi = d.local[axle_yaw_connection(i)];
+    w.y_dot = d.local_rate[axle_lateral_connection(i)];
+    w.psi_dot = d.local_rate[axle_yaw_connection(i)];
+    w.speed = v;
+    w.load_left = d.load_left[t];
+    w.load_right = d.load_right[t];
+    w.semi_clearance = d.semi_clearance[i];
+    d.wheelset[i] = wheelrail::wheelset_forces(m.law, w);
+    f[axle_lateral_connection(i)] = d.wheelset[i].net_force();
+    f[axle_yaw_connection(i)] = d.wheelset[i].yaw_moment;
+  }
+
+  // generalised forces: -C^T f through the connections, plus the linear terms of App. B.2
+  Coords& Q = d.generalized_force;
+  Q.noalias() = -m.geometry.transpose() * f + m.external_input * u;
+  Q += m.external_stiffness.cwiseProduct(q);
+  d.acceleration = Q.cwiseQuotient(m.mass);
+}
+
+}  // namespace simcar::model
