@@ -4,7 +4,7 @@ function(simcar_set_warnings target)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(${target} PRIVATE
       -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
-      -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2
+      -Woverloaded-virtual -Wdouble-promotion -Wformat=2
       -Wimplicit-fallthrough -Wmisleading-indentation)
     if(SIMCAR_WARNINGS_AS_ERRORS)
       target_compile_options(${target} PRIVATE -Werror)

@@ -15,6 +15,10 @@ add_library(simcar
   src/model/linear.cpp
   src/integrate/steady.cpp
   src/integrate/simulate.cpp
+  src/output/channels.cpp
+  src/output/measures.cpp
+  src/io/scenario.cpp
+  src/io/run.cpp
 )
 add_library(simcar::simcar ALIAS simcar)
 target_compile_features(simcar PUBLIC cxx_std_17)

@@ -1,13 +1,19 @@
 // simcar: the command-line tool. A thin driver: every number it prints is computed by the
 // library. Subcommands:
+//   simcar run [SCENARIO.json] [--out DIR] [--integrator NAME] [--dt S] [--set path=value ...]
+//                     one run; no scenario: the report's sample run (Figs. 5.2-1 to 5.2-11)
 //   simcar check      the component check values of the report (Nadal limits, friction
 //                     moments, derived parameters, Table 5.2-1, element breakpoints)
 //   simcar --version
+// Exit codes: 0 done, 1 unexpected error, 2 bad input (usage, scenario), 3 the run failed
+// numerically (no result files are left behind).
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
 
+#include "simcar/io/run.hpp"
 #include "simcar/simcar.hpp"
 
 namespace {
@@ -17,6 +23,10 @@ using namespace simcar;
 int usage(std::FILE* to) {
   std::fprintf(to,
                "usage: simcar <command>\n"
+               "  run [SCENARIO.json] [--out DIR] [--integrator full|reduced-lagged|reduced-newton]\n"
+               "      [--dt S] [--set dotted.path=value ...]\n"
+               "              run a scenario (default: the report's sample run), write\n"
+               "              DIR/timeseries.csv and DIR/summary.json (DIR default: out)\n"
                "  check       print the component check values of the 1983 report\n"
                "  --version   print the library version\n");
   return to == stdout ? 0 : 2;
@@ -78,6 +88,40 @@ int check() {
   return 0;
 }
 
+int run(int argc, char** argv) {
+  std::string path, out = "out";
+  std::vector<std::string> sets;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= argc) throw InputError(flag, "needs a value");
+      return argv[++i];
+    };
+    if (a == "--out") out = value("--out");
+    else if (a == "--integrator") sets.push_back("integrator=\"" + value("--integrator") + "\"");
+    else if (a == "--dt") sets.push_back("dt_s=" + value("--dt"));
+    else if (a == "--set") sets.push_back(value("--set"));
+    else if (a.rfind("--", 0) == 0) throw InputError(a, "unknown option (see simcar --help)");
+    else if (path.empty()) path = a;
+    else throw InputError(a, "only one scenario file can be given");
+  }
+  const io::Scenario s = io::load_scenario(path, sets);
+  std::printf("simcar %s: %s\n  %s\n", version_string(), s.name.c_str(), s.description.c_str());
+  std::printf("  integrator %s, dt %g s\n", s.integrator.c_str(), s.dt_s);
+  io::RunOptions opt;
+  opt.out_dir = out;
+  const io::RunResult r = io::run_scenario(s, opt);
+  std::printf("  simulated %.2f s in %.3f s wall (%ld steps, %ld evaluations)\n", r.stats.simulated_time,
+              r.wall_time_s, r.stats.steps, r.stats.evaluations);
+  std::printf("  peak lead outer (axle 1 left) wheel lateral force: %.0f lbf\n\n", r.peak_axle1_left_force_lbf);
+  std::printf("  %-34s %12s %-5s %10s %9s %s\n", "measure", "peak", "unit", "at ft", "threshold", "crossed");
+  for (const auto& me : r.measures)
+    std::printf("  %-34s %12.4g %-5s %10.1f %9g %s\n", me.name, me.peak, me.unit, me.peak_at_ft, me.threshold,
+                me.crossed ? "YES" : "no");
+  std::printf("\n  wrote %s/timeseries.csv and %s/summary.json\n", out.c_str(), out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,6 +129,7 @@ int main(int argc, char** argv) {
     if (argc < 2) return usage(stderr);
     const std::string cmd = argv[1];
     if (cmd == "check") return check();
+    if (cmd == "run") return run(argc, argv);
     if (cmd == "--version") {
       std::printf("simcar %s\n", version_string());
       return 0;
@@ -95,6 +140,9 @@ int main(int argc, char** argv) {
   } catch (const simcar::InputError& ex) {
     std::fprintf(stderr, "simcar: input error: %s\n", ex.what());
     return 2;
+  } catch (const simcar::NumericalError& ex) {
+    std::fprintf(stderr, "simcar: the run failed: %s\n", ex.what());
+    return 3;
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "simcar: error: %s\n", ex.what());
     return 1;

@@ -1,0 +1,33 @@
+#pragma once
+/// \file run.hpp
+/// Runs one scenario end to end: builds the car and the track, solves the steady curving
+/// state at the start (§5.2.1), integrates, tracks every channel's peaks and the derailment
+/// measures, and writes DIR/timeseries.csv and DIR/summary.json. Each file is written to a
+/// temporary name and renamed when complete: a failed run leaves no partial result.
+
+#include <string>
+
+#include "simcar/integrate/simulate.hpp"
+#include "simcar/io/scenario.hpp"
+#include "simcar/output/measures.hpp"
+
+namespace simcar::io {
+
+struct RunOptions {
+  std::string out_dir;              ///< where to write; empty: write nothing
+  double output_interval_s = 0.01;  ///< timeseries.csv row spacing (peaks use every step)
+};
+
+struct RunResult {
+  Scenario scenario;
+  integrate::RunStats stats;
+  std::array<output::Measure, output::kMeasures> measures;
+  double wall_time_s = 0;
+  double peak_axle1_left_force_lbf = 0;  ///< the lead outer wheel of the report's runs
+  std::string summary_json;              ///< what summary.json holds
+};
+
+/// Throws InputError for an invalid scenario, NumericalError when the run fails.
+RunResult run_scenario(const Scenario& s, const RunOptions& options);
+
+}  // namespace simcar::io

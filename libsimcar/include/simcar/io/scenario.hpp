@@ -1,0 +1,79 @@
+#pragma once
+/// \file scenario.hpp
+/// A scenario: the car, the wheel/rail pair, the track and how to integrate, as one JSON
+/// document (docs/scenario.md, docs/scenario.schema.json). Every field has a default (the
+/// report's sample run of Figs. 5.2-1 to 5.2-11); a file gives only what differs.
+/// Loading is strict: unknown keys, wrong types and out-of-range values are errors naming the
+/// file, the dotted path, the value and what is allowed.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "simcar/integrate/simulate.hpp"
+#include "simcar/params/vehicle.hpp"
+#include "simcar/params/wheelrail.hpp"
+#include "simcar/track/geometry.hpp"
+
+namespace simcar::io {
+
+/// The track of a scenario, in the units of the report's tables (deg, in, ft).
+struct TrackScenario {
+  double curve_deg = 5.0;                       ///< D, 0 = tangent
+  std::string curve_direction = "right";        ///< "right" or "left"
+  std::optional<double> balance_speed_mph = 15.0;  ///< elevation for balance at this speed ...
+  std::optional<double> superelevation_in;      ///< ... unless given directly (wins when set)
+  double elevation_base_in = 58.0;              ///< 2B of eps (Table 5.2-1 calibration)
+  double gauge_min_in = 56.5;                   ///< gauge between joints
+  double gauge_max_in = 58.0;                   ///< gauge at the outer rail's cusped joints
+  double crosslevel_cusp_in = 0.0;              ///< depth of staggered low joints, both rails
+  double sine_wavelength_ft = 39.0;             ///< sinusoidal alignment wavelength
+  double sine_double_amplitude_in = 0.0;        ///< its peak-to-peak amplitude (0 = none)
+  double rail_length_ft = 39.0;
+  std::string joints = "staggered";             ///< "staggered" or "symmetric"
+  double lateral_joint_length_in = 30.0;        ///< x_J of the cusps (provisional, SPEC §5)
+  double vertical_joint_length_in = 43.0;       ///< x_J of the low joints (provisional)
+  int lead_in_rail_lengths = 2;                 ///< steady curve before the perturbations (§5.2.1)
+  int perturbed_rail_lengths = 10;              ///< perturbed track after the lead-in
+  /// An explicit layout instead of lead-in + perturbed; lengths in ft, amplitudes in in.
+  std::vector<track::Segment> segments;
+};
+
+struct Scenario {
+  std::string name = "sample";
+  std::string description = "Figs. 5.2-1 to 5.2-11: 5 deg curve, 1.5 in outward cusps on the high rail, "
+                            "gauge 56.5-58.0 in, 15 mph, balanced, mu 0.5, new wheels";
+  double speed_mph = 15.0;
+  VehicleParams vehicle;
+  std::string wheel_rail_profile = "new";       ///< "new", "worn_wide_gauge", "worn_standard_gauge"
+  WheelRailParams wheel_rail = [] {
+    WheelRailParams w;
+    w.friction = 0.5;
+    return w;
+  }();
+  std::optional<double> cone_angle;             ///< overrides the profile's alpha when set
+  TrackScenario track;
+  std::string integrator = "reduced-newton";
+  double dt_s = 0.001;
+  /// extra run after axle 1 leaves the layout, ft (default: the car's length, so that all
+  /// four axles cross the whole track)
+  std::optional<double> run_out_ft;
+};
+
+/// Loads a scenario: the defaults, overlaid with the file's fields (path empty: defaults
+/// only), then each "dotted.path=value" of `sets` (value parsed as JSON, else as a string).
+/// Throws InputError naming the source, the path, the value and what is allowed.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& sets);
+
+/// Parses a scenario from JSON text (`source` names it in errors), then applies `sets`.
+Scenario parse_scenario(const std::string& json_text, const std::string& source,
+                        const std::vector<std::string>& sets);
+
+/// The scenario as run, as JSON (every field).
+std::string to_json_string(const Scenario& s, int indent = 2);
+
+/// What a scenario becomes: the wheel/rail parameters (profile + overrides) and the track.
+WheelRailParams resolved_wheel_rail(const Scenario& s);
+track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp);
+
+}  // namespace simcar::io

@@ -1,0 +1,160 @@
+// One scenario end to end: see simcar/io/run.hpp.
+#include "simcar/io/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "simcar/error.hpp"
+#include "simcar/integrate/steady.hpp"
+#include "simcar/output/channels.hpp"
+#include "simcar/units.hpp"
+
+namespace simcar::io {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// a file written under a temporary name and renamed into place by commit()
+class AtomicFile {
+ public:
+  explicit AtomicFile(const fs::path& path) : path_(path), tmp_(path.string() + ".tmp") {
+    out_.open(tmp_);
+    if (!out_) throw InputError(path.string(), "cannot write the output file");
+  }
+  ~AtomicFile() {
+    if (!committed_) {
+      out_.close();
+      std::error_code ec;
+      fs::remove(tmp_, ec);
+    }
+  }
+  std::ofstream& stream() { return out_; }
+  void commit() {
+    out_.close();
+    if (!out_) throw InputError(path_.string(), "writing the output file failed");
+    fs::rename(tmp_, path_);
+    committed_ = true;
+  }
+
+ private:
+  fs::path path_, tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+struct Peak {
+  double max = -INFINITY, min = INFINITY, max_at_ft = 0, min_at_ft = 0;
+};
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& s, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult result;
+  result.scenario = s;
+  const VehicleParams& vp = s.vehicle;
+  const WheelRailParams wp = resolved_wheel_rail(s);
+  const track::Geometry geometry(track_spec(s, vp));
+  const double v = units::mph_to_in_s(s.speed_mph);
+  const track::CarGeometry car = track::CarGeometry::of(vp, wp, geometry.spec());
+  const model::Model m = model::make_model(vp, wp, v, car.nominal_semi_clearance);
+  integrate::Course course{&geometry, car, 0.0, v};
+  integrate::Settings settings;
+  settings.method = integrate::integrator_from_string(s.integrator);
+  settings.dt = s.dt_s;
+  const double car_length = 2.0 * (vp.half_wheelbase + vp.truck_semi_spacing);
+  const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : car_length;
+  const double duration = (geometry.length() + run_out) / v;
+
+  // §5.2.1: start from the steady curving state at the start of the track
+  const auto u0 = course.inputs(0.0).vector();
+  model::InputVector u;
+  for (int i = 0; i < model::kInputs; ++i) u[i] = u0[i];
+  const integrate::SteadyState steady = integrate::solve_steady(m, u);
+
+  const auto& table = output::channel_table();
+  std::unique_ptr<AtomicFile> csv;
+  if (!options.out_dir.empty()) {
+    fs::create_directories(options.out_dir);
+    csv = std::make_unique<AtomicFile>(fs::path(options.out_dir) / "timeseries.csv");
+    auto& o = csv->stream();
+    o << "time_s,distance_ft";
+    for (const auto& c : table) o << ',' << c.name;
+    o << '\n';
+    o.precision(9);
+  }
+  std::array<Peak, output::kChannels> peaks;
+  output::MeasureTracker measures;
+  output::Channels ch{};
+  double next_row = 0.0;
+  const auto observe = [&](const integrate::Sample& smp) {
+    output::compute_channels(m, smp, ch);
+    measures.observe(smp);
+    const double at_ft = units::in_to_ft(smp.distance);
+    for (int k = 0; k < output::kChannels; ++k) {
+      if (!std::isfinite(ch[k]))
+        throw NumericalError("at t = " + detail::format_number(smp.time) + " s: channel " + table[k].name +
+                             " is not finite");
+      if (ch[k] > peaks[k].max) peaks[k].max = ch[k], peaks[k].max_at_ft = at_ft;
+      if (ch[k] < peaks[k].min) peaks[k].min = ch[k], peaks[k].min_at_ft = at_ft;
+    }
+    if (csv && smp.time >= next_row - 1e-9) {
+      auto& o = csv->stream();
+      o << smp.time << ',' << at_ft;
+      for (double x : ch) o << ',' << x;
+      o << '\n';
+      next_row += options.output_interval_s;
+    }
+  };
+  result.stats = integrate::simulate(m, course, settings, duration, steady.x, observe);
+  result.measures = measures.measures();
+  result.peak_axle1_left_force_lbf = peaks[32].max;
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  json summary;
+  summary["scenario"] = json::parse(to_json_string(s));
+  summary["integrator"] = s.integrator;
+  summary["dt_s"] = s.dt_s;
+  summary["simulated_time_s"] = result.stats.simulated_time;
+  summary["wall_time_s"] = result.wall_time_s;
+  summary["steps"] = result.stats.steps;
+  summary["evaluations"] = result.stats.evaluations;
+  summary["jacobians"] = result.stats.jacobians;
+  summary["fallback_steps"] = result.stats.fallback_steps;
+  summary["track_length_ft"] = units::in_to_ft(geometry.length());
+  summary["superelevation_in"] = geometry.spec().superelevation;
+  summary["steady_state"] = {{"iterations", steady.iterations}, {"residual", steady.residual}};
+  json jm = json::object();
+  for (const auto& me : result.measures) {
+    json e = {{"value", me.peak},       {"unit", me.unit},       {"at_ft", me.peak_at_ft},
+              {"at_s", me.peak_at_s},   {"threshold", me.threshold}, {"crossed", me.crossed}};
+    if (me.peak_axle > 0) e["axle"] = me.peak_axle;
+    e["first_crossed_at_ft"] = me.crossed ? json(me.first_crossed_at_ft) : json(nullptr);
+    jm[me.name] = e;
+  }
+  summary["measures"] = jm;
+  json jp = json::object();
+  for (int k = 0; k < output::kChannels; ++k)
+    jp[table[k].name] = {{"max", peaks[k].max},
+                         {"max_at_ft", peaks[k].max_at_ft},
+                         {"min", peaks[k].min},
+                         {"min_at_ft", peaks[k].min_at_ft},
+                         {"unit", table[k].unit}};
+  summary["peaks"] = jp;
+  result.summary_json = summary.dump(2);
+  if (csv) {
+    AtomicFile sj(fs::path(options.out_dir) / "summary.json");
+    sj.stream() << result.summary_json << '\n';
+    csv->commit();
+    sj.commit();
+  }
+  return result;
+}
+
+}  // namespace simcar::io
