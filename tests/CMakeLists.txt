@@ -9,8 +9,11 @@ add_executable(simcar_tests
   test_wheelrail.cpp
   test_suspension.cpp
   test_track.cpp
+  test_vehicle.cpp
+  test_io.cpp
 )
-target_link_libraries(simcar_tests PRIVATE simcar::simcar Catch2::Catch2)
+find_package(nlohmann_json 3.2 REQUIRED)
+target_link_libraries(simcar_tests PRIVATE simcar::simcar Catch2::Catch2 nlohmann_json::nlohmann_json)
 simcar_set_warnings(simcar_tests)
 catch_discover_tests(simcar_tests)
 
@@ -20,6 +23,9 @@ if(TARGET simcar_cli)
   add_test(NAME app.version COMMAND simcar_cli --version)
   add_test(NAME app.unknown_command COMMAND simcar_cli frobnicate)
   set_tests_properties(app.unknown_command PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME app.run_sample COMMAND simcar_cli run --out ${CMAKE_CURRENT_BINARY_DIR}/run_sample)
+  add_test(NAME app.run_bad_set COMMAND simcar_cli run --set track.nope=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+  set_tests_properties(app.run_bad_set PROPERTIES WILL_FAIL TRUE)
 endif()
 if(TARGET wheelset_characteristics)
   add_test(NAME example.wheelset_characteristics

@@ -59,6 +59,25 @@ void require_finite(const Course& c, double t, const State& x) {
   fail(c, t, "state " + std::to_string(k + 1) + " is not finite (the run diverged)");
 }
 
+// App. B: the model is of small motions about the balanced equilibrium; a state far outside
+// them means the integration has diverged (or the car has left the track)
+void require_physical(const Course& c, double t, const State& x) {
+  static const char* names[kDof] = {"body lateral", "body vertical", "body roll", "body pitch", "body yaw",
+                                    "body twist", "body vertical bending", "body lateral bending",
+                                    "truck A lateral", "truck A yaw", "truck A sideframe yaw",
+                                    "truck B lateral", "truck B yaw", "truck B sideframe yaw",
+                                    "bolster A roll", "bolster B roll"};
+  for (int k = 0; k < kDof; ++k) {
+    const bool length = k == model::body_lateral || k == model::body_vertical || k == model::truck_a_lateral ||
+                        k == model::truck_b_lateral;
+    const double bound = length ? 12.0 : 0.5;  // in, or rad (about 29 deg)
+    if (std::fabs(x[2 * k]) > bound)
+      fail(c, t, std::string(names[k]) + " = " + detail::format_number(x[2 * k]) + (length ? " in" : " rad") +
+                     " is outside the model's range (|value| <= " + detail::format_number(bound) +
+                     "): the run diverged");
+  }
+}
+
 // calls the observer with a freshly evaluated workspace
 struct Emitter {
   const model::Model& m;
@@ -67,6 +86,7 @@ struct Emitter {
   model::Data d;
   void operator()(double t, const State& x) {
     require_finite(course, t, x);
+    require_physical(course, t, x);
     const track::Inputs in = course.inputs(t);
     model::evaluate(m, x, input_vector(in), d);
     observe(Sample{t, course.distance(t), x, d, in});

@@ -1,0 +1,101 @@
+// Tests of the scenario loader (strict, with named errors) and of the run's output files.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "simcar/io/run.hpp"
+
+using namespace simcar;
+namespace fs = std::filesystem;
+
+TEST_CASE("the default scenario is the report's sample run", "[io]") {
+  const io::Scenario s = io::load_scenario("", {});
+  CHECK(s.track.curve_deg == 5.0);
+  CHECK(s.track.curve_direction == "right");
+  CHECK(s.track.gauge_min_in == 56.5);
+  CHECK(s.track.gauge_max_in == 58.0);
+  CHECK(s.speed_mph == 15.0);
+  CHECK(*s.track.balance_speed_mph == 15.0);
+  CHECK(s.wheel_rail.friction == 0.5);
+  CHECK(s.wheel_rail_profile == "new");
+  const track::TrackSpec ts = io::track_spec(s, s.vehicle);
+  REQUIRE(ts.segments.size() == 2);
+  CHECK(ts.segments[0].length == Approx(2 * 468.0));  // two rail lengths of steady curve
+  CHECK(ts.segments[1].cusp_left == Approx(1.5));     // outward cusps on the high (left) rail
+  CHECK(ts.superelevation == Approx(0.761).epsilon(1e-3));
+}
+
+TEST_CASE("a set option overrides any field by its dotted path", "[io]") {
+  const io::Scenario s = io::load_scenario(
+      "", {"speed_mph=20", "wheel_rail.mu=0.375", "track.curve_direction=left", "track.curve_deg=10",
+           "track.superelevation_in=2.0", "vehicle.body_mass=600", "integrator=full"});
+  CHECK(s.speed_mph == 20.0);
+  CHECK(s.wheel_rail.friction == 0.375);
+  CHECK(s.track.curve_direction == "left");
+  CHECK(*s.track.superelevation_in == 2.0);
+  CHECK(s.vehicle.body_mass == 600.0);
+  CHECK(s.integrator == "full");
+  CHECK(io::track_spec(s, s.vehicle).segments[1].cusp_right == Approx(1.5));  // the outer rail of a left curve
+  CHECK(io::track_spec(s, s.vehicle).superelevation == 2.0);
+}
+
+TEST_CASE("bad scenarios are rejected with the path, the value and what is allowed", "[io]") {
+  CHECK_THROWS_WITH(io::load_scenario("", {"track.curvature=3"}), Catch::Contains("track.curvature") &&
+                                                                     Catch::Contains("unknown scenario path"));
+  CHECK_THROWS_WITH(io::parse_scenario(R"({"track": {"curve_degs": 5}})", "t.json", {}),
+                    Catch::Contains("track.curve_degs") && Catch::Contains("unknown key") &&
+                        Catch::Contains("t.json"));
+  CHECK_THROWS_WITH(io::parse_scenario(R"({"speed_mph": "fast"})", "t.json", {}),
+                    Catch::Contains("speed_mph") && Catch::Contains("expected a number"));
+  CHECK_THROWS_WITH(io::parse_scenario(R"({"speed_mph": -3})", "t.json", {}),
+                    Catch::Contains("speed_mph") && Catch::Contains("-3") && Catch::Contains("allowed range"));
+  CHECK_THROWS_WITH(io::parse_scenario(R"({"wheel_rail": {"mu": 2}})", "t.json", {}),
+                    Catch::Contains("wheel_rail.mu") && Catch::Contains("[0.001, 1.5]"));
+  CHECK_THROWS_WITH(io::parse_scenario(R"({"track": {"gauge_min_in": 57, "gauge_max_in": 56.5}})", "t.json", {}),
+                    Catch::Contains("track.gauge_max_in") && Catch::Contains("[57, 60]"));
+  CHECK_THROWS_WITH(io::parse_scenario(R"({"track": {"curve_direction": "up"}})", "t.json", {}),
+                    Catch::Contains("'up' is not one of right, left"));
+  CHECK_THROWS_WITH(io::parse_scenario("{ not json", "t.json", {}), Catch::Contains("malformed JSON"));
+  CHECK_THROWS_WITH(io::parse_scenario(R"({"integrator": "euler"})", "t.json", {}),
+                    Catch::Contains("integrator") && Catch::Contains("reduced-newton"));
+  CHECK_THROWS_AS(io::load_scenario("/nonexistent/s.json", {}), InputError);
+}
+
+TEST_CASE("a run writes timeseries.csv and summary.json whole, or nothing", "[io]") {
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_io_run";
+  fs::remove_all(dir);
+  io::Scenario s = io::load_scenario("", {"track.perturbed_rail_lengths=1"});
+  io::RunOptions opt;
+  opt.out_dir = dir.string();
+  const io::RunResult r = io::run_scenario(s, opt);
+  REQUIRE(fs::exists(dir / "timeseries.csv"));
+  REQUIRE(fs::exists(dir / "summary.json"));
+  CHECK_FALSE(fs::exists(dir / "timeseries.csv.tmp"));
+  std::ifstream csv(dir / "timeseries.csv");
+  std::string header;
+  std::getline(csv, header);
+  CHECK(header.rfind("time_s,distance_ft,body_lateral_in,body_lateral_rate_in_s,", 0) == 0);
+  CHECK(header.find("axle1_left_force_per_drop_distance_lbf_per_in") != std::string::npos);
+  std::ifstream sj(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(sj);
+  for (const char* key : {"integrator", "dt_s", "simulated_time_s", "wall_time_s", "scenario", "peaks", "measures"})
+    CHECK(j.contains(key));
+  for (const char* m : {"roll_exceeds_5deg", "wheel_lift", "rail_climb", "wheel_drop_rigid",
+                        "wheel_drop_with_rail_deflection"})
+    CHECK(j["measures"].contains(m));
+  CHECK(j["peaks"]["axle1_left_lateral_force_lbf"]["max"].get<double>() == Approx(r.peak_axle1_left_force_lbf));
+  // a diverging run (SIMCAR's lagged scheme at too long a step) fails and leaves nothing
+  const fs::path bad = fs::temp_directory_path() / "simcar_test_io_diverge";
+  fs::remove_all(bad);
+  io::Scenario d = io::load_scenario("", {"integrator=reduced-lagged", "dt_s=0.005"});
+  opt.out_dir = bad.string();
+  CHECK_THROWS_AS(io::run_scenario(d, opt), NumericalError);
+  CHECK_FALSE(fs::exists(bad / "timeseries.csv"));
+  CHECK_FALSE(fs::exists(bad / "timeseries.csv.tmp"));
+  CHECK_FALSE(fs::exists(bad / "summary.json"));
+  fs::remove_all(dir);
+  fs::remove_all(bad);
+}

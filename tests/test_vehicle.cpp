@@ -1,0 +1,237 @@
+// Tests of the assembled vehicle (App. B) and its integrators against physics: rest on ideal
+// tangent track, the linearization against finite differences, the left/right mirror,
+// convergence in the step, agreement between integrators, and steady curving (§5.3).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "simcar/integrate/steady.hpp"
+#include "simcar/io/run.hpp"
+#include "simcar/model/linear.hpp"
+#include "simcar/output/channels.hpp"
+
+using namespace simcar;
+
+namespace {
+
+struct Built {
+  track::Geometry geometry;
+  model::Model model;
+  integrate::Course course;
+};
+
+Built build(const io::Scenario& s) {
+  const WheelRailParams wp = io::resolved_wheel_rail(s);
+  track::Geometry g(io::track_spec(s, s.vehicle));
+  const double v = units::mph_to_in_s(s.speed_mph);
+  const track::CarGeometry car = track::CarGeometry::of(s.vehicle, wp, g.spec());
+  model::Model m = model::make_model(s.vehicle, wp, v, car.nominal_semi_clearance);
+  return {g, m, integrate::Course{nullptr, car, 0.0, v}};
+}
+
+model::InputVector inputs_at(const Built& b, double t) {
+  integrate::Course c = b.course;
+  c.track = &b.geometry;
+  const auto a = c.inputs(t).vector();
+  model::InputVector u;
+  for (int i = 0; i < model::kInputs; ++i) u[i] = a[i];
+  return u;
+}
+
+io::Scenario sample(int perturbed_rails = 4) {
+  io::Scenario s = io::load_scenario("", {});
+  s.track.perturbed_rail_lengths = perturbed_rails;
+  return s;
+}
+
+// the time history of a run: the states and axle forces at every output
+struct History {
+  std::vector<model::State> x;
+  std::vector<std::array<double, 8>> wheel_force;  // axle i left, right
+  double peak_lead_left = -INFINITY;
+};
+
+History simulate(const io::Scenario& s) {
+  Built b = build(s);
+  b.course.track = &b.geometry;
+  const integrate::SteadyState st = integrate::solve_steady(b.model, inputs_at(b, 0.0));
+  integrate::Settings set;
+  set.method = integrate::integrator_from_string(s.integrator);
+  set.dt = s.dt_s;
+  History h;
+  const double duration = b.geometry.length() / b.course.speed;
+  integrate::simulate(b.model, b.course, set, duration, st.x, [&](const integrate::Sample& smp) {
+    h.x.push_back(smp.state);
+    std::array<double, 8> f{};
+    for (int i = 0; i < 4; ++i) {
+      f[2 * i] = smp.data.wheelset[i].force_left;
+      f[2 * i + 1] = smp.data.wheelset[i].force_right;
+    }
+    h.wheel_force.push_back(f);
+    h.peak_lead_left = std::max(h.peak_lead_left, f[0]);
+  });
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("ideal tangent track: the car stays at rest at its static values", "[vehicle]") {
+  for (const char* method : {"reduced-newton", "full", "reduced-lagged"}) {
+    io::Scenario s = sample(2);
+    s.track.curve_deg = 0.0;
+    s.track.gauge_max_in = s.track.gauge_min_in;
+    s.integrator = method;
+    const io::RunResult r = io::run_scenario(s, {});
+    INFO(method);
+    CHECK(r.measures[0].peak < 1e-9);  // body roll, deg
+    CHECK(r.measures[1].peak == Approx(build(s).model.derived.static_wheel_load).epsilon(1e-12));
+    CHECK(r.peak_axle1_left_force_lbf == Approx(0.0).margin(1e-6));
+  }
+}
+
+TEST_CASE("linearization: F matches the finite-difference Jacobian; x' = F x + D f + G u exactly", "[vehicle]") {
+  const Built b = build(sample());
+  const model::Linearization lin = model::linearize(b.model);
+  const model::ConnectionSlopes slopes = model::linear_slopes(b.model);
+  model::Data d;
+  model::State x0 = model::State::Zero(), f0, f1;
+  const model::InputVector u0 = model::InputVector::Zero();
+  model::derivative(b.model, x0, u0, d, f0);
+  for (int j = 0; j < model::kStates; ++j) {
+    model::State x = x0;
+    x[j] = 1e-7;
+    model::derivative(b.model, x, u0, d, f1);
+    const model::State col = (f1 - f0) / 1e-7;
+    INFO("state " << j + 1);
+    CHECK((col - lin.F.col(j)).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + lin.F.col(j).cwiseAbs().maxCoeff()));
+  }
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    model::State x;
+    for (int k = 0; k < model::kStates; ++k) x[k] = (k % 2 == 0 ? 0.05 : 0.5) * n(rng);
+    for (int k : {model::body_roll, model::body_yaw, model::truck_a_yaw, model::truck_b_yaw, model::bolster_a_roll,
+                  model::bolster_b_roll, model::truck_a_sideframe_yaw, model::truck_b_sideframe_yaw})
+      x[2 * k] *= 0.05;
+    const model::InputVector u = inputs_at(b, 3.0 + trial * 0.37);
+    model::State xd;
+    model::derivative(b.model, x, u, d, xd);
+    const model::State rebuilt = lin.F * x + lin.D * model::nonlinear_part(slopes, d) + lin.G * u;
+    CHECK((rebuilt - xd).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + xd.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_CASE("mirror: a left-hand curve with mirrored cusps gives the mirrored response", "[vehicle]") {
+  // reduced-lagged is a fixed sequence of arithmetic: the model's symmetry shows to round-off.
+  // reduced-newton stops its iteration at a tolerance (1e-9 in, 1e-6 in/s) and full's adaptive
+  // step control accepts errors up to its tolerance (rtol 1e-7): round-off in either run
+  // changes where they stop, so their mirrored runs agree to the solver's tolerance, not to
+  // round-off (the flange strikes amplify the difference).
+  for (const auto& [method, tolerance] : {std::pair<const char*, double>{"reduced-lagged", 1e-10},
+                                          {"reduced-newton", 1e-5}, {"full", 1e-4}}) {
+    io::Scenario right = sample(3);
+    right.track.joints = "symmetric";  // the cusped rail's joints at the same stations either way
+    right.integrator = method;
+    io::Scenario left = right;
+    left.track.curve_direction = "left";
+    const History a = simulate(right), b = simulate(left);
+    REQUIRE(a.x.size() == b.x.size());
+    // lateral coordinates (y, roll, yaw, twist, lateral bending) change sign; vertical ones do not
+    const std::array<bool, model::kDof> flips{true, false, true, false, true, true, false, true,
+                                              true, true, true, true, true, true, true, true};
+    double worst = 0.0, worst_force = 0.0;
+    for (std::size_t i = 0; i < a.x.size(); ++i) {
+      for (int k = 0; k < model::kStates; ++k) {
+        const double mirrored = flips[k / 2] ? -b.x[i][k] : b.x[i][k];
+        worst = std::max(worst, std::fabs(a.x[i][k] - mirrored) / (1.0 + std::fabs(a.x[i][k])));
+      }
+      for (int ax = 0; ax < 4; ++ax) {
+        worst_force = std::max(worst_force, std::fabs(a.wheel_force[i][2 * ax] + b.wheel_force[i][2 * ax + 1]));
+        worst_force = std::max(worst_force, std::fabs(a.wheel_force[i][2 * ax + 1] + b.wheel_force[i][2 * ax]));
+      }
+    }
+    std::printf("mirror (%s): largest state difference %.3g (relative), wheel force difference %.3g lb\n", method,
+                worst, worst_force);
+    INFO(method);
+    CHECK(worst < tolerance);
+    CHECK(worst_force < 3e4 * tolerance);  // lb, of forces up to 3e4 lb
+  }
+}
+
+TEST_CASE("reduced-newton converges in the step: peak lead-axle force within 0.5 % when dt halves", "[vehicle]") {
+  io::Scenario s = sample(6);
+  s.dt_s = 0.001;
+  const double coarse = simulate(s).peak_lead_left;
+  s.dt_s = 0.0005;
+  const double fine = simulate(s).peak_lead_left;
+  std::printf("reduced-newton sample run, peak lead outer wheel force: dt 1 ms %.1f lb, 0.5 ms %.1f lb (%.3f %%)\n",
+              coarse, fine, 100.0 * (coarse - fine) / fine);
+  CHECK(std::fabs(coarse - fine) < 0.005 * fine);
+}
+
+TEST_CASE("full and reduced-newton agree in steady curving and on crosslevel roll", "[vehicle]") {
+  // steady curving: identical equilibria (masses play no part)
+  io::Scenario s = sample(0);
+  s.track.curve_deg = 10.0;
+  s.wheel_rail.friction = 0.375;
+  s.track.gauge_max_in = s.track.gauge_min_in;
+  s.integrator = "full";
+  const double full_steady = io::run_scenario(s, {}).peak_axle1_left_force_lbf;
+  s.integrator = "reduced-newton";
+  const double reduced_steady = io::run_scenario(s, {}).peak_axle1_left_force_lbf;
+  CHECK(full_steady == Approx(reduced_steady).epsilon(1e-4));
+  // rock and roll on tangent: staggered 5/8 in low joints, tight gauge, 15 mph (no flange strikes)
+  io::Scenario r = sample(6);
+  r.track.curve_deg = 0.0;
+  r.track.gauge_max_in = r.track.gauge_min_in;
+  r.track.crosslevel_cusp_in = 0.625;
+  r.integrator = "full";
+  const auto full = io::run_scenario(r, {});
+  r.integrator = "reduced-newton";
+  const auto reduced = io::run_scenario(r, {});
+  std::printf("crosslevel 5/8 in, 15 mph: peak roll full %.4f deg, reduced-newton %.4f deg\n", full.measures[0].peak,
+              reduced.measures[0].peak);
+  CHECK(reduced.measures[0].peak == Approx(full.measures[0].peak).epsilon(0.03));
+}
+
+TEST_CASE("sample run: the three integrators side by side", "[vehicle]") {
+  // Reported, not asserted equal: at each flange strike after a cusped joint the full model's
+  // truck inertia (2 M_S + 2 M_W = 21.4 lb s^2/in) drives the flange force to its cap, which
+  // the massless trucks of state reduction cannot do (docs/vehicle.md).
+  io::Scenario s = sample(6);
+  std::printf("sample run (6 perturbed rails), peak lead outer wheel lateral force:\n");
+  double reduced = 0, full = 0;
+  for (const char* method : {"reduced-newton", "full", "reduced-lagged"}) {
+    s.integrator = method;
+    try {
+      const auto r = io::run_scenario(s, {});
+      std::printf("  %-15s %8.0f lb  (%.3f s wall)\n", method, r.peak_axle1_left_force_lbf, r.wall_time_s);
+      if (s.integrator == "full") full = r.peak_axle1_left_force_lbf;
+      if (s.integrator == "reduced-newton") reduced = r.peak_axle1_left_force_lbf;
+    } catch (const NumericalError& e) {
+      std::printf("  %-15s failed: %s\n", method, e.what());
+    }
+  }
+  CHECK(full > reduced);  // inertia adds to the strike
+}
+
+TEST_CASE("steady curving in a 10 deg curve, mu 0.375, 56.5 in gauge: leading inner wheel L/V near 0.34", "[vehicle]") {
+  io::Scenario s = sample(0);
+  s.track.curve_deg = 10.0;
+  s.wheel_rail.friction = 0.375;
+  Built b = build(s);
+  b.course.track = &b.geometry;
+  const integrate::SteadyState st = integrate::solve_steady(b.model, inputs_at(b, 0.0));
+  model::Data d;
+  model::evaluate(b.model, st.x, inputs_at(b, 0.0), d);
+  const double inner = -d.wheelset[0].force_right / d.load_right[0];  // right rail is inner
+  const double attack = units::rad_to_deg(d.local[model::axle_yaw_connection(0)]);
+  std::printf("10 deg, mu 0.375: leading inner wheel L/V %.3f (report ~0.34), outer %.3f, angle of attack %.2f deg "
+              "(report 0.6)\n",
+              inner, d.wheelset[0].force_left / d.load_left[0], attack);
+  CHECK(inner == Approx(0.34).margin(0.04));
+  CHECK(d.wheelset[0].flanging == 1);
+}
