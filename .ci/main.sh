@@ -1,13 +1,9 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and run the default job. Until the vehicle model lands this is
-# the component check of the 1983 report plus the wheelset characteristic curves (CSV).
-# Usage: bash .ci/main.sh [OUT_DIR]   (default out/)
+# The main job: set up, build, and run the default scenario (the report's sample run of
+# Figs. 5.2-1 to 5.2-11). Extra arguments go to `simcar run` (e.g. a scenario file, --out DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc)" --target simcar_cli wheelset_characteristics
-out=${1:-out}
-mkdir -p "$out"
-./build/apps/simcar check
-./build/examples/wheelset_characteristics "$out"
+cmake --build build -j"$(nproc)" --target simcar_cli
+./build/apps/simcar run "$@"

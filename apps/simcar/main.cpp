@@ -2,6 +2,7 @@
 // library. Subcommands:
 //   simcar run [SCENARIO.json] [--out DIR] [--integrator NAME] [--dt S] [--set path=value ...]
 //                     one run; no scenario: the report's sample run (Figs. 5.2-1 to 5.2-11)
+//   simcar defaults   the default scenario, every field, as JSON
 //   simcar check      the component check values of the report (Nadal limits, friction
 //                     moments, derived parameters, Table 5.2-1, element breakpoints)
 //   simcar --version
@@ -27,6 +28,7 @@ int usage(std::FILE* to) {
                "      [--dt S] [--set dotted.path=value ...]\n"
                "              run a scenario (default: the report's sample run), write\n"
                "              DIR/timeseries.csv and DIR/summary.json (DIR default: out)\n"
+               "  defaults    print the default scenario (every field) as JSON\n"
                "  check       print the component check values of the 1983 report\n"
                "  --version   print the library version\n");
   return to == stdout ? 0 : 2;
@@ -130,6 +132,10 @@ int main(int argc, char** argv) {
     const std::string cmd = argv[1];
     if (cmd == "check") return check();
     if (cmd == "run") return run(argc, argv);
+    if (cmd == "defaults") {
+      std::printf("%s\n", io::to_json_string(io::load_scenario("", {})).c_str());
+      return 0;
+    }
     if (cmd == "--version") {
       std::printf("simcar %s\n", version_string());
       return 0;
