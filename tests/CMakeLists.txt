@@ -26,6 +26,13 @@ if(TARGET simcar_cli)
   add_test(NAME app.run_sample COMMAND simcar_cli run --out ${CMAKE_CURRENT_BINARY_DIR}/run_sample)
   add_test(NAME app.run_bad_set COMMAND simcar_cli run --set track.nope=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
   set_tests_properties(app.run_bad_set PROPERTIES WILL_FAIL TRUE)
+  # every example scenario runs
+  file(GLOB example_scenarios ${PROJECT_SOURCE_DIR}/examples/scenarios/*.json)
+  foreach(scenario ${example_scenarios})
+    get_filename_component(stem ${scenario} NAME_WE)
+    add_test(NAME example.scenario.${stem}
+      COMMAND simcar_cli run ${scenario} --out ${CMAKE_CURRENT_BINARY_DIR}/scenarios/${stem})
+  endforeach()
 endif()
 if(TARGET wheelset_characteristics)
   add_test(NAME example.wheelset_characteristics
