@@ -85,11 +85,19 @@ struct Emitter {
   const Observer& observe;
   model::Data d;
   void operator()(double t, const State& x) {
-    require_finite(course, t, x);
-    require_physical(course, t, x);
     const track::Inputs in = course.inputs(t);
+    check(t, x);
     model::evaluate(m, x, input_vector(in), d);
     observe(Sample{t, course.distance(t), x, d, in});
+  }
+  // for an integrator that has just evaluated the model at (t, x) itself
+  void operator()(double t, const State& x, const track::Inputs& in, const model::Data& evaluated) {
+    check(t, x);
+    observe(Sample{t, course.distance(t), x, evaluated, in});
+  }
+  void check(double t, const State& x) const {
+    require_finite(course, t, x);
+    require_physical(course, t, x);
   }
 };
 
@@ -170,15 +178,15 @@ class NewtonStepper {
     }
   }
 
-  // advances x (at t, inputs u0, rates rate0) to t + h with inputs u1
+  // advances x (at t, with the rates of start() or the last step) to t + h with inputs u1;
+  // leaves data() evaluated at the new state
   void step(const Course& course, double t, State& x, const InputVector& u1, RunStats& st) {
     const State x0 = x;
-    const State rate0 = reduced_rates(m_, x0, u0_, d_);
-    ++st.evaluations;
+    const State rate0 = rate_;
     for (int attempt = 0; attempt < 3; ++attempt) {
       const bool inertia = attempt == 2;
       if (attempt > 0 || !have_jacobian_ || inertia != jacobian_inertia_) form_jacobian(x0, rate0, x, u1, inertia, st);
-      State z = x;
+      State z = x0 + h_ * rate0;  // explicit Euler predictor (truck velocities: the last ones)
       bool ok = false;
       double previous = INFINITY;
       // attempt 0: modified Newton (the last Jacobian); then full Newton, which a piecewise-
@@ -205,7 +213,8 @@ class NewtonStepper {
       }
       if (ok) {
         x = z;
-        u0_ = u1;
+        rate_ = reduced_rates(m_, x, u1, d_);
+        ++st.evaluations;
         if (inertia) ++st.fallback_steps;
         return;
       }
@@ -213,7 +222,8 @@ class NewtonStepper {
     fail(course, t + h_, "reduced-newton: the step's Newton iteration did not converge");
   }
 
-  void start(const InputVector& u0) { u0_ = u0; }
+  void start(const State& x0, const InputVector& u0) { rate_ = reduced_rates(m_, x0, u0, d_); }
+  const model::Data& data() const { return d_; }
 
  private:
   State residual(const State& x0, const State& rate0, const State& z, const InputVector& u1, bool inertia) {
@@ -246,17 +256,17 @@ class NewtonStepper {
     st.evaluations += kStates + 1;
     ++st.jacobians;
     lu_.compute(J);
-    have_jacobian_ = lu_.rank() == kStates;
+    have_jacobian_ = lu_.rcond() > 1e-15;
     jacobian_inertia_ = inertia;
   }
 
   const model::Model& m_;
   double h_;
   model::Data d_;
-  InputVector u0_ = InputVector::Zero();
+  State rate_ = State::Zero();  // x_1' at the current state
   Coords scale_;
   State weight_;
-  Eigen::FullPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
+  Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
   bool have_jacobian_ = false;
   bool jacobian_inertia_ = false;
 };
@@ -265,14 +275,16 @@ RunStats run_reduced_newton(const model::Model& m, const Course& course, const S
                             State x, Emitter& emit) {
   RunStats st;
   NewtonStepper stepper(m, s.dt);
-  stepper.start(input_vector(course.inputs(0.0)));
+  track::Inputs in = course.inputs(0.0);
+  stepper.start(x, input_vector(in));
   const long n = std::lround(duration / s.dt);
-  emit(0.0, x);
+  emit(0.0, x, in, stepper.data());
   for (long i = 0; i < n; ++i) {
     const double t1 = (i + 1) * s.dt;
-    stepper.step(course, i * s.dt, x, input_vector(course.inputs(t1)), st);
+    in = course.inputs(t1);
+    stepper.step(course, i * s.dt, x, input_vector(in), st);
     ++st.steps;
-    emit(t1, x);
+    emit(t1, x, in, stepper.data());
   }
   st.simulated_time = n * s.dt;
   return st;

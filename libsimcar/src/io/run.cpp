@@ -1,6 +1,7 @@
 // One scenario end to end: see simcar/io/run.hpp.
 #include "simcar/io/run.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -48,6 +49,13 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// appends v in the shortest form that reads back to the same double
+void append_number(std::string& line, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  line.append(buf, r.ptr);
+}
+
 struct Peak {
   double max = -INFINITY, min = INFINITY, max_at_ft = 0, min_at_ft = 0;
 };
@@ -87,12 +95,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     o << "time_s,distance_ft";
     for (const auto& c : table) o << ',' << c.name;
     o << '\n';
-    o.precision(9);
   }
   std::array<Peak, output::kChannels> peaks;
   output::MeasureTracker measures;
   output::Channels ch{};
   double next_row = 0.0;
+  std::string row;
   const auto observe = [&](const integrate::Sample& smp) {
     output::compute_channels(m, smp, ch);
     measures.observe(smp);
@@ -105,10 +113,16 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
       if (ch[k] < peaks[k].min) peaks[k].min = ch[k], peaks[k].min_at_ft = at_ft;
     }
     if (csv && smp.time >= next_row - 1e-9) {
-      auto& o = csv->stream();
-      o << smp.time << ',' << at_ft;
-      for (double x : ch) o << ',' << x;
-      o << '\n';
+      row.clear();
+      append_number(row, smp.time);
+      row += ',';
+      append_number(row, at_ft);
+      for (double x : ch) {
+        row += ',';
+        append_number(row, x);
+      }
+      row += '\n';
+      csv->stream() << row;
       next_row += options.output_interval_s;
     }
   };

@@ -2,10 +2,26 @@
 #include "simcar/model/vehicle.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "simcar/error.hpp"
 
 namespace simcar::model {
+
+namespace {
+template <class Matrix, std::size_t N>
+void extract_rows(const Matrix& dense, std::array<SparseRow, N>& rows) {
+  for (int r = 0; r < dense.rows(); ++r) {
+    SparseRow& row = rows[static_cast<std::size_t>(r)];
+    row.size = 0;
+    for (int c = 0; c < dense.cols(); ++c) {
+      if (dense(r, c) == 0.0) continue;
+      if (row.size == static_cast<int>(row.terms.size())) throw std::logic_error("model: a row has too many terms");
+      row.terms[static_cast<std::size_t>(row.size++)] = {c, dense(r, c)};
+    }
+  }
+}
+}  // namespace
 
 Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double speed_in_s, double semi_clearance_in) {
   require_in_range("speed_in_s", speed_in_s, 1.0, 3000.0, "in/s");
@@ -121,6 +137,10 @@ Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double spee
   m.external_input(body_lateral, u_unbalance) = -vp.body_mass * vp.gravity;  // -F_yC = -M_C g eps
   for (int t = 0; t < 2; ++t)  // -F_GT = -2 g (M_W + M_S) eps
     m.external_input(truck_lateral(t), u_unbalance) = -2.0 * vp.gravity * (vp.wheelset_mass + vp.sideframe_mass);
+  extract_rows(m.geometry, m.geometry_rows);
+  extract_rows(m.input_position, m.input_position_rows);
+  extract_rows(m.input_rate, m.input_rate_rows);
+  extract_rows(m.external_input, m.external_input_rows);
   return m;
 }
 
@@ -133,8 +153,11 @@ void evaluate(const Model& m, const State& x, const InputVector& u, Data& d) {
     q[k] = x[2 * k];
     qd[k] = x[2 * k + 1];
   }
-  d.local.noalias() = m.geometry * q + m.input_position * u;
-  d.local_rate.noalias() = m.geometry * qd + m.input_rate * u;
+  // l = C q + P u, l' = C q' + P_rate u (sparse rows of the same matrices)
+  for (int c = 0; c < kConnections; ++c) {
+    d.local[c] = m.geometry_rows[c].dot(q) + m.input_position_rows[c].dot(u);
+    d.local_rate[c] = m.geometry_rows[c].dot(qd) + m.input_rate_rows[c].dot(u);
+  }
   for (int i = 0; i < 4; ++i) d.semi_clearance[i] = m.nominal_semi_clearance + 0.5 * u[u_gauge(i)];  // B.3.7 CR_i
 
   // suspension forces (App. B.3.2-B.3.6)
@@ -187,8 +210,12 @@ void evaluate(const Model& m, const State& x, const InputVector& u, Data& d) {
 
   // generalised forces: -C^T f through the connections, plus the linear terms of App. B.2
   Coords& Q = d.generalized_force;
-  Q.noalias() = -m.geometry.transpose() * f + m.external_input * u;
-  Q += m.external_stiffness.cwiseProduct(q);
+  for (int k = 0; k < kDof; ++k) Q[k] = m.external_stiffness[k] * q[k] + m.external_input_rows[k].dot(u);
+  for (int c = 0; c < kConnections; ++c)  // -C^T f
+    for (int t = 0; t < m.geometry_rows[c].size; ++t) {
+      const auto& term = m.geometry_rows[c].terms[t];
+      Q[term.index] -= term.coefficient * f[c];
+    }
   d.acceleration = Q.cwiseQuotient(m.mass);
 }
 

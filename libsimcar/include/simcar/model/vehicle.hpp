@@ -50,6 +50,23 @@ using ConnectionMatrix = Eigen::Matrix<double, kConnections, kDof>;
 using ConnectionInputMatrix = Eigen::Matrix<double, kConnections, kInputs>;
 using CoordInputMatrix = Eigen::Matrix<double, kDof, kInputs>;
 
+/// A sparse row of one of the model's matrices (the evaluation's hot path uses these; the
+/// dense matrices they are extracted from stay the definition).
+struct SparseRow {
+  struct Term {
+    int index;
+    double coefficient;
+  };
+  std::array<Term, 8> terms{};
+  int size = 0;
+  template <class Vector>
+  double dot(const Vector& v) const {
+    double s = 0.0;
+    for (int k = 0; k < size; ++k) s += terms[k].coefficient * v[terms[k].index];
+    return s;
+  }
+};
+
 struct Model {
   VehicleParams vehicle;
   WheelRailParams wheel_rail;
@@ -67,6 +84,9 @@ struct Model {
   /// (modal stiffnesses, gravity's T_G, the centrifugal forces F_yC and F_GT).
   Coords external_stiffness = Coords::Zero();
   CoordInputMatrix external_input = CoordInputMatrix::Zero();
+  /// The same matrices as sparse rows, extracted by make_model.
+  std::array<SparseRow, kConnections> geometry_rows{}, input_position_rows{}, input_rate_rows{};
+  std::array<SparseRow, kDof> external_input_rows{};
   std::array<double, 2> truck_x{};   ///< X_T: +L_T (A), -L_T (B)
   std::array<double, 2> truck_sign{};///< +1 (A), -1 (B): sign of the antisymmetric modes at T
   std::array<double, 4> axle_offset{};  ///< a_i: +A, -A, +A, -A (front, rear axle of a truck)
