@@ -8,6 +8,7 @@ configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/ve
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(simcar
   src/version.cpp
@@ -19,10 +20,11 @@ add_library(simcar
   src/output/measures.cpp
   src/io/scenario.cpp
   src/io/run.cpp
+  src/io/batch.cpp
 )
 add_library(simcar::simcar ALIAS simcar)
 target_compile_features(simcar PUBLIC cxx_std_17)
-target_link_libraries(simcar PUBLIC Eigen3::Eigen Boost::headers PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(simcar PUBLIC Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(simcar PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>

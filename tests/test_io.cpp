@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "simcar/io/batch.hpp"
 #include "simcar/io/run.hpp"
 
 using namespace simcar;
@@ -98,4 +99,29 @@ TEST_CASE("a run writes timeseries.csv and summary.json whole, or nothing", "[io
   CHECK_FALSE(fs::exists(bad / "summary.json"));
   fs::remove_all(dir);
   fs::remove_all(bad);
+}
+
+TEST_CASE("a batch gives the same results on 1 and 2 threads, in input order", "[io]") {
+  std::vector<io::BatchItem> items;
+  for (double curve : {3.0, 8.0, 12.0})
+    items.push_back({io::load_scenario("", {"track.perturbed_rail_lengths=2", "track.curve_deg=" + std::to_string(curve)}), {}});
+  items.push_back({io::load_scenario("", {"integrator=reduced-lagged", "dt_s=0.005"}), {}});  // diverges
+  int calls = 0;
+  const auto one = io::run_batch(items, 1, [&](int done, int total, int) {
+    ++calls;
+    CHECK(done <= total);
+  });
+  const auto two = io::run_batch(items, 2);
+  CHECK(calls == 4);
+  REQUIRE(one.size() == 4);
+  REQUIRE(two.size() == 4);
+  for (std::size_t i = 0; i < 3; ++i) {
+    REQUIRE(one[i].ok);
+    REQUIRE(two[i].ok);
+    CHECK(one[i].run.scenario.track.curve_deg == items[i].scenario.track.curve_deg);
+    CHECK(one[i].run.peak_axle1_left_force_lbf == two[i].run.peak_axle1_left_force_lbf);  // bit for bit
+  }
+  CHECK_FALSE(one[3].ok);  // one bad run does not spoil the others
+  CHECK(one[3].error.find("diverged") != std::string::npos);
+  CHECK_FALSE(two[3].ok);
 }

@@ -235,3 +235,29 @@ TEST_CASE("steady curving in a 10 deg curve, mu 0.375, 56.5 in gauge: leading in
   CHECK(inner == Approx(0.34).margin(0.04));
   CHECK(d.wheelset[0].flanging == 1);
 }
+
+TEST_CASE("steady curving is found from tangent to 20 deg, both frictions, either hand", "[vehicle]") {
+  for (double mu : {0.375, 0.5})
+    for (double curve : {0.0, 1.0, 2.0, 3.0, 5.0, 8.0, 10.0, 12.0, 15.0, 20.0}) {
+      std::array<double, 2> outer{};  // leading outer wheel force, right- and left-hand
+      for (int hand = 0; hand < 2; ++hand) {
+        io::Scenario s = sample(0);
+        s.track.curve_deg = curve;
+        s.track.curve_direction = hand == 0 ? "right" : "left";
+        s.wheel_rail.friction = mu;
+        Built b = build(s);
+        b.course.track = &b.geometry;
+        const model::InputVector u = inputs_at(b, 0.0);
+        const integrate::SteadyState st = integrate::solve_steady(b.model, u);
+        model::Data d;
+        model::State xd;
+        model::derivative(b.model, st.x, u, d, xd);
+        INFO(curve << " deg " << s.track.curve_direction << ", mu " << mu);
+        CHECK(st.residual < 1e-6);
+        CHECK(d.acceleration.cwiseAbs().maxCoeff() < 1e-3);  // at rest: in/s^2 or rad/s^2
+        outer[hand] = hand == 0 ? d.wheelset[0].force_left : -d.wheelset[0].force_right;
+      }
+      INFO(curve << " deg, mu " << mu);
+      CHECK(outer[0] == Approx(outer[1]).epsilon(1e-6).margin(1e-3));  // the two hands mirror
+    }
+}

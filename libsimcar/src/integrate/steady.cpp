@@ -50,59 +50,68 @@ SteadyState solve_steady(const model::Model& m, const model::InputVector& u, int
     q[model::truck_yaw(t)] = kappa * m.truck_x[t];
     q[model::truck_sideframe_yaw(t)] = kappa * m.truck_x[t];
   }
-  double dtau = 1e-3;  // s
+  const Coords guess = q;
   Coords limit = Coords::Constant(5e-4);
   for (int k : {model::body_lateral, model::body_vertical, model::truck_a_lateral, model::truck_b_lateral})
     limit[k] = 0.02;
   SteadyState out;
   int newton_total = 0;
-  for (int pseudo = 0; pseudo < 400 && newton_total < 40 * max_iterations; ++pseudo) {
-    // one implicit Euler step of length dtau, by Newton
-    const Coords q0 = q;
-    Coords qn = q;
-    bool converged = false;
-    for (int it = 0; it < 100; ++it, ++newton_total) {
-      const Coords r = residual(m, qn, (qn - q0) / dtau, u, d).cwiseProduct(scale);
-      Eigen::Matrix<double, kDof, kDof> J;
-      for (int j = 0; j < kDof; ++j) {
-        const double h = 1e-7 * dtau * std::max(1.0, std::fabs(qn[j]));
-        Coords qp = qn;
-        qp[j] += h;
-        J.col(j) = (residual(m, qp, (qp - q0) / dtau, u, d).cwiseProduct(scale) - r) / h;
+  // the path of the continuation can stall at a saturation knee; start again with a
+  // different first pseudo step before giving up
+  for (double dtau0 : {1e-3, 1e-4, 1e-2, 3e-4}) {
+    q = guess;
+    double dtau = dtau0;  // s
+    const int budget = newton_total + 10 * max_iterations;
+    for (int pseudo = 0; pseudo < 400 && newton_total < budget; ++pseudo) {
+      // one implicit Euler step of length dtau, by Newton
+      const Coords q0 = q;
+      Coords qn = q;
+      bool converged = false;
+      for (int it = 0; it < 100; ++it, ++newton_total) {
+        const Coords r = residual(m, qn, (qn - q0) / dtau, u, d).cwiseProduct(scale);
+        Eigen::Matrix<double, kDof, kDof> J;
+        for (int j = 0; j < kDof; ++j) {
+          const double h = 1e-7 * dtau * std::max(1.0, std::fabs(qn[j]));
+          Coords qp = qn;
+          qp[j] += h;
+          J.col(j) = (residual(m, qp, (qp - q0) / dtau, u, d).cwiseProduct(scale) - r) / h;
+        }
+        Coords step = J.partialPivLu().solve(-r);
+        // trust region: at most 0.02 in of displacement or 0.5 mrad of rotation per iteration
+        // (the clearances and saturation knees are that small), then backtrack on |r|
+        const double ratio = step.cwiseAbs().cwiseQuotient(limit).maxCoeff();
+        if (ratio > 1.0) step /= ratio;
+        double lambda = 1.0;
+        for (int b = 0; b < 20; ++b, lambda *= 0.5) {
+          const Coords qt = qn + lambda * step;
+          if (residual(m, qt, (qt - q0) / dtau, u, d).cwiseProduct(scale).norm() < (1.0 - 1e-4 * lambda) * r.norm()) break;
+        }
+        step *= lambda;
+        if (!step.allFinite()) break;
+        qn += step;
+        if (step.lpNorm<Eigen::Infinity>() < 1e-11) {
+          converged = true;
+          break;
+        }
       }
-      Coords step = J.partialPivLu().solve(-r);
-      // trust region: at most 0.02 in of displacement or 0.5 mrad of rotation per iteration
-      // (the clearances and saturation knees are that small), then backtrack on |r|
-      const double ratio = step.cwiseAbs().cwiseQuotient(limit).maxCoeff();
-      if (ratio > 1.0) step /= ratio;
-      double lambda = 1.0;
-      for (int b = 0; b < 20; ++b, lambda *= 0.5) {
-        const Coords qt = qn + lambda * step;
-        if (residual(m, qt, (qt - q0) / dtau, u, d).cwiseProduct(scale).norm() < (1.0 - 1e-4 * lambda) * r.norm()) break;
+      if (!converged || !qn.allFinite()) {
+        dtau *= 0.25;
+        if (dtau < 1e-9) break;
+        continue;
       }
-      step *= lambda;
-      if (!step.allFinite()) break;
-      qn += step;
-      if (step.lpNorm<Eigen::Infinity>() < 1e-11) {
-        converged = true;
-        break;
+      const double moved = (qn - q0).lpNorm<Eigen::Infinity>();
+      q = qn;
+      dtau = std::min(dtau * 2.0, 1e8);
+      const Coords static_r = residual(m, q, Coords::Zero(), u, d).cwiseProduct(scale);
+      out.iterations = newton_total;
+      out.residual = static_r.lpNorm<Eigen::Infinity>();
+      // converged: the pseudo-time steps no longer move the car (1e-9 in or rad) and the static
+      // residual is below 1e-6 in or rad (at a saturation knee it may not fall further)
+      if (moved < 1e-9 && out.residual < 1e-6) {
+        out.x = model::State::Zero();
+        for (int k = 0; k < kDof; ++k) out.x[2 * k] = q[k];
+        return out;
       }
-    }
-    if (!converged || !qn.allFinite()) {
-      dtau *= 0.25;
-      if (dtau < 1e-9) break;
-      continue;
-    }
-    const double moved = (qn - q0).lpNorm<Eigen::Infinity>();
-    q = qn;
-    dtau = std::min(dtau * 4.0, 1e8);
-    const Coords static_r = residual(m, q, Coords::Zero(), u, d).cwiseProduct(scale);
-    out.iterations = newton_total;
-    out.residual = static_r.lpNorm<Eigen::Infinity>();
-    if (moved < 1e-12 && out.residual < 1e-9) {
-      out.x = model::State::Zero();
-      for (int k = 0; k < kDof; ++k) out.x[2 * k] = q[k];
-      return out;
     }
   }
   const Coords r = residual(m, q, Coords::Zero(), u, d).cwiseProduct(scale);

@@ -76,6 +76,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   integrate::Settings settings;
   settings.method = integrate::integrator_from_string(s.integrator);
   settings.dt = s.dt_s;
+  settings.relative_tolerance = s.full_relative_tolerance;
+  settings.absolute_tolerance = s.full_absolute_tolerance;
   const double car_length = 2.0 * (vp.half_wheelbase + vp.truck_semi_spacing);
   const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : car_length;
   const double duration = (geometry.length() + run_out) / v;

@@ -59,6 +59,8 @@ json to_json(const Scenario& s) {
           {"speed_mph", s.speed_mph}, {"vehicle", vehicle},
           {"wheel_rail", wr},       {"track", track},
           {"integrator", s.integrator}, {"dt_s", s.dt_s},
+          {"full_relative_tolerance", s.full_relative_tolerance},
+          {"full_absolute_tolerance", s.full_absolute_tolerance},
           {"run_out_ft", optional_number(s.run_out_ft)}};
 }
 
@@ -215,6 +217,8 @@ Scenario from_json(const json& j, const Reader& r) {
     ts.segments.push_back(read_segment(segs[i], "track.segments[" + std::to_string(i) + "]", r));
   s.integrator = r.choice(j.at("integrator"), "integrator", {"full", "reduced-lagged", "reduced-newton"});
   s.dt_s = r.number(j.at("dt_s"), "dt_s", 1e-6, 0.1, "s");
+  s.full_relative_tolerance = r.number(j.at("full_relative_tolerance"), "full_relative_tolerance", 1e-13, 1e-2, "");
+  s.full_absolute_tolerance = r.number(j.at("full_absolute_tolerance"), "full_absolute_tolerance", 1e-15, 1e-2, "");
   s.run_out_ft = r.optional(j.at("run_out_ft"), "run_out_ft", 0.0, 1e6, "ft");
   return s;
 }

@@ -55,6 +55,8 @@ struct Scenario {
   TrackScenario track;
   std::string integrator = "reduced-newton";
   double dt_s = 0.001;
+  double full_relative_tolerance = 1e-7;   ///< `full` only: the adaptive step's tolerances
+  double full_absolute_tolerance = 1e-9;
   /// extra run after axle 1 leaves the layout, ft (default: the car's length, so that all
   /// four axles cross the whole track)
   std::optional<double> run_out_ft;

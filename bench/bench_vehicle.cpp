@@ -1,0 +1,246 @@
+// The cost of integrating the vehicle: one model evaluation, one step of each integrator,
+// whole sample runs at matched accuracy, the same against speed (App. B.4.2's claim that the
+// full model's cost climbs as speed falls and state reduction's does not), and the
+// throughput of a batch of runs on 1 and 2 threads.
+//
+// Matched accuracy: each integrator at the largest step (loosest tolerance) that keeps the
+// sample run's peak lead outer wheel lateral force within 1 % of its model's reference. The
+// two models differ physically (docs/vehicle.md: truck inertia at the flange strikes), so each
+// has its own reference: `full` at rtol 1e-10, the reduced model by `reduced-newton` at
+// dt = 0.1 ms. The search runs once, before the timings, and is printed.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "simcar/integrate/steady.hpp"
+#include "simcar/io/batch.hpp"
+
+namespace {
+
+using namespace simcar;
+
+io::Scenario sample(double speed_mph = 15.0) {
+  io::Scenario s = io::load_scenario("", {});
+  s.speed_mph = speed_mph;
+  s.track.balance_speed_mph = speed_mph;
+  return s;
+}
+
+double peak(io::Scenario s, const std::string& integrator, double dt, double rtol = 1e-7) {
+  s.integrator = integrator;
+  s.dt_s = dt;
+  if (integrator == "full") {
+    s.full_relative_tolerance = rtol;
+    s.full_absolute_tolerance = rtol * 1e-2;
+  }
+  return io::run_scenario(s, {}).peak_axle1_left_force_lbf;
+}
+
+struct Matched {
+  double reduced_reference = 0, full_reference = 0;
+  double newton_dt = 0, newton_error = 0;
+  double lagged_dt = 0, lagged_error = 0;
+  bool lagged_met = false;
+  double full_rtol = 0, full_error = 0;
+};
+
+const Matched& matched() {
+  static const Matched m = [] {
+    Matched r;
+    const io::Scenario s = sample();
+    r.reduced_reference = peak(s, "reduced-newton", 1e-4);
+    r.full_reference = peak(s, "full", 1e-3, 1e-10);
+    for (double dt : {5e-3, 4e-3, 3e-3, 2.5e-3, 2e-3, 1.5e-3, 1e-3, 7.5e-4, 5e-4}) {
+      const double e = std::fabs(peak(s, "reduced-newton", dt) / r.reduced_reference - 1.0);
+      if (e <= 0.01) {
+        r.newton_dt = dt;
+        r.newton_error = e;
+        break;
+      }
+    }
+    for (double dt = 5e-4; dt >= 2.4e-5; dt *= 0.5) {
+      double e = INFINITY;
+      try {
+        e = std::fabs(peak(s, "reduced-lagged", dt) / r.reduced_reference - 1.0);
+      } catch (const NumericalError&) {
+      }
+      r.lagged_dt = dt;
+      r.lagged_error = e;
+      if (e <= 0.01) {
+        r.lagged_met = true;
+        break;
+      }
+    }
+    for (double rtol : {1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 1e-7}) {
+      const double e = std::fabs(peak(s, "full", 1e-3, rtol) / r.full_reference - 1.0);
+      if (e <= 0.01) {
+        r.full_rtol = rtol;
+        r.full_error = e;
+        break;
+      }
+    }
+    std::printf("matched accuracy (1 %% of each model's reference peak lead outer force):\n"
+                "  reduced model reference %.1f lb (reduced-newton, dt 0.1 ms); full model %.1f lb (rtol 1e-10)\n"
+                "  reduced-newton: dt %.3g ms (error %.2f %%)\n"
+                "  reduced-lagged: %s dt %.3g ms (error %.2f %%)\n"
+                "  full: rtol %.0e (error %.2f %%)\n",
+                r.reduced_reference, r.full_reference, 1e3 * r.newton_dt, 100 * r.newton_error,
+                r.lagged_met ? "met at" : "NOT met down to", 1e3 * r.lagged_dt, 100 * r.lagged_error, r.full_rtol,
+                100 * r.full_error);
+    return r;
+  }();
+  return m;
+}
+
+io::Scenario at_matched(io::Scenario s, const std::string& integrator) {
+  const Matched& m = matched();
+  s.integrator = integrator;
+  if (integrator == "reduced-newton") s.dt_s = m.newton_dt;
+  if (integrator == "reduced-lagged") s.dt_s = m.lagged_dt;
+  if (integrator == "full") {
+    s.dt_s = 1e-3;
+    s.full_relative_tolerance = m.full_rtol;
+    s.full_absolute_tolerance = m.full_rtol * 1e-2;
+  }
+  return s;
+}
+
+// --- one evaluation and one step, from states recorded along the sample run -----------------
+
+struct Recorded {
+  std::vector<model::State> x;
+  std::vector<model::InputVector> u;
+};
+
+const Recorded& recorded() {
+  static const Recorded r = [] {
+    Recorded rec;
+    const io::Scenario s = sample();
+    const WheelRailParams wp = io::resolved_wheel_rail(s);
+    const track::Geometry g(io::track_spec(s, s.vehicle));
+    const double v = units::mph_to_in_s(s.speed_mph);
+    const auto car = track::CarGeometry::of(s.vehicle, wp, g.spec());
+    const model::Model m = model::make_model(s.vehicle, wp, v, car.nominal_semi_clearance);
+    const integrate::Course c{&g, car, 0.0, v};
+    const auto a = c.inputs(0.0).vector();
+    model::InputVector u0;
+    for (int i = 0; i < model::kInputs; ++i) u0[i] = a[i];
+    integrate::Settings set;
+    set.dt = 1e-3;  // states recorded every 20 steps: 20 ms apart
+    long k = 0;
+    integrate::simulate(m, c, set, g.length() / v, integrate::solve_steady(m, u0).x, [&](const integrate::Sample& smp) {
+      if (k++ % 20 != 0) return;
+      rec.x.push_back(smp.state);
+      const auto b = smp.inputs.vector();
+      model::InputVector u;
+      for (int i = 0; i < model::kInputs; ++i) u[i] = b[i];
+      rec.u.push_back(u);
+    });
+    return rec;
+  }();
+  return r;
+}
+
+void BM_ModelEvaluate(benchmark::State& state) {
+  const io::Scenario s = sample();
+  const WheelRailParams wp = io::resolved_wheel_rail(s);
+  const model::Model m = model::make_model(s.vehicle, wp, units::mph_to_in_s(15.0), wp.semi_clearance(56.5));
+  const Recorded& r = recorded();
+  model::Data d;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    model::evaluate(m, r.x[i], r.u[i], d);
+    benchmark::DoNotOptimize(d.acceleration);
+    i = (i + 1) % r.x.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ModelEvaluate);
+
+// one step: a window of 20 steps of the integrator from a recorded state, per iteration
+void BM_IntegratorStep(benchmark::State& state, const char* integrator) {
+  const io::Scenario s = at_matched(sample(), integrator);
+  const WheelRailParams wp = io::resolved_wheel_rail(s);
+  const track::Geometry g(io::track_spec(s, s.vehicle));
+  const double v = units::mph_to_in_s(s.speed_mph);
+  const auto car = track::CarGeometry::of(s.vehicle, wp, g.spec());
+  const model::Model m = model::make_model(s.vehicle, wp, v, car.nominal_semi_clearance);
+  const Recorded& r = recorded();
+  integrate::Settings set;
+  set.method = integrate::integrator_from_string(integrator);
+  set.dt = s.dt_s;
+  set.relative_tolerance = s.full_relative_tolerance;
+  set.absolute_tolerance = s.full_absolute_tolerance;
+  const double window = 20 * (set.method == integrate::Integrator::full ? 1e-3 : s.dt_s);
+  std::size_t i = 0;
+  long steps = 0;
+  for (auto _ : state) {
+    // the recorded states are 20 ms apart along the run; start each window at one of them
+    const integrate::Course c{&g, car, 0.02 * static_cast<double>(i) * v, v};
+    steps += integrate::simulate(m, c, set, window, r.x[i], [](const integrate::Sample&) {}).steps;
+    i = (i + 1) % r.x.size();
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_IntegratorStep, reduced_newton, "reduced-newton")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_IntegratorStep, reduced_lagged, "reduced-lagged")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_IntegratorStep, full, "full")->Unit(benchmark::kMicrosecond);
+
+// --- whole runs ------------------------------------------------------------------------------
+
+void whole_run(benchmark::State& state, const io::Scenario& s) {
+  double simulated = 0;
+  double peak_force = 0;
+  for (auto _ : state) {
+    const io::RunResult r = io::run_scenario(s, {});
+    simulated += r.stats.simulated_time;
+    peak_force = r.peak_axle1_left_force_lbf;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["dt_ms"] = 1e3 * s.dt_s;
+  state.counters["peak_lb"] = peak_force;
+}
+
+void BM_SampleRunMatched(benchmark::State& state, const char* integrator) {
+  whole_run(state, at_matched(sample(), integrator));
+}
+BENCHMARK_CAPTURE(BM_SampleRunMatched, reduced_newton, "reduced-newton")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_SampleRunMatched, full, "full")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_SampleRunMatched, reduced_lagged, "reduced-lagged")->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// against speed: the sample run's rails (1.5 in outward cusps on the left rail, 56.5/58.0 in)
+// on tangent track, so that every speed runs without cant deficiency (balancing the 5 deg
+// curve at 60 mph would need 12 in of superelevation), with the 15 mph matched settings
+void BM_Speed(benchmark::State& state, const char* integrator) {
+  io::Scenario s = sample(static_cast<double>(state.range(0)));
+  s.track.curve_deg = 0.0;
+  s.track.balance_speed_mph.reset();
+  s.track.superelevation_in = 0.0;
+  whole_run(state, at_matched(s, integrator));
+}
+BENCHMARK_CAPTURE(BM_Speed, reduced_newton, "reduced-newton")
+    ->Arg(5)->Arg(10)->Arg(15)->Arg(25)->Arg(40)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Speed, full, "full")
+    ->Arg(5)->Arg(10)->Arg(15)->Arg(25)->Arg(40)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// a batch of report-like runs (outer-rail cusps, Table 5.2-2 style) on 1 and 2 threads
+void BM_BatchThroughput(benchmark::State& state) {
+  std::vector<io::BatchItem> items;
+  for (double curve : {3.0, 5.0, 8.0, 10.0, 15.0})
+    for (double gauge_max : {57.5, 58.0}) {
+      io::Scenario s = at_matched(sample(), "reduced-newton");
+      s.track.curve_deg = curve;
+      s.track.gauge_max_in = gauge_max;
+      items.push_back({s, {}});
+    }
+  long runs = 0;
+  for (auto _ : state) runs += static_cast<long>(io::run_batch(items, static_cast<int>(state.range(0))).size());
+  state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BatchThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
