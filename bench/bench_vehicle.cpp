@@ -210,14 +210,12 @@ BENCHMARK_CAPTURE(BM_SampleRunMatched, reduced_newton, "reduced-newton")->Unit(b
 BENCHMARK_CAPTURE(BM_SampleRunMatched, full, "full")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_SampleRunMatched, reduced_lagged, "reduced-lagged")->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// against speed: the sample run's rails (1.5 in outward cusps on the left rail, 56.5/58.0 in)
-// on tangent track, so that every speed runs without cant deficiency (balancing the 5 deg
-// curve at 60 mph would need 12 in of superelevation), with the 15 mph matched settings
+// against speed: the sample run's track (1.5 in outward cusps on the high rail, 56.5/58.0 in,
+// mu 0.5) in a 3 deg curve balanced at each speed (the 5 deg curve would need 12 in of
+// superelevation at 60 mph), with the 15 mph matched settings
 void BM_Speed(benchmark::State& state, const char* integrator) {
   io::Scenario s = sample(static_cast<double>(state.range(0)));
-  s.track.curve_deg = 0.0;
-  s.track.balance_speed_mph.reset();
-  s.track.superelevation_in = 0.0;
+  s.track.curve_deg = 3.0;
   whole_run(state, at_matched(s, integrator));
 }
 BENCHMARK_CAPTURE(BM_Speed, reduced_newton, "reduced-newton")
