@@ -115,7 +115,12 @@ int run(int argc, char** argv) {
   const io::RunResult r = io::run_scenario(s, opt);
   std::printf("  simulated %.2f s in %.3f s wall (%ld steps, %ld evaluations)\n", r.stats.simulated_time,
               r.wall_time_s, r.stats.steps, r.stats.evaluations);
-  std::printf("  peak lead outer (axle 1 left) wheel lateral force: %.0f lbf\n\n", r.peak_axle1_left_force_lbf);
+  std::printf("  peak lead outer (axle 1 left) wheel lateral force: %.0f lbf\n", r.peak_axle1_left_force_lbf);
+  const auto& dr = r.stats.derailment;
+  if (dr.occurred)
+    std::printf("  DERAILED: axle %d %s wheel %.2f in beyond flange contact at %.1f ft (t = %.3f s); the run ends there\n",
+                dr.axle, dr.left ? "left" : "right", dr.overlap, units::in_to_ft(dr.distance), dr.time);
+  std::printf("\n");
   std::printf("  %-34s %12s %-5s %10s %9s %s\n", "measure", "peak", "unit", "at ft", "threshold", "crossed");
   for (const auto& me : r.measures)
     std::printf("  %-34s %12.4g %-5s %10.1f %9g %s\n", me.name, me.peak, me.unit, me.peak_at_ft, me.threshold,

@@ -78,6 +78,19 @@ void require_physical(const Course& c, double t, const State& x) {
   }
 }
 
+// thrown by the emitter to end a run at a derailment; caught in simulate()
+struct Derailed {
+  Derailment what;
+};
+
+void check_derailment(const Course& c, double t, const model::Data& d) {
+  for (int i = 0; i < 4; ++i) {
+    const auto& w = d.wheelset[i];
+    const double lap = std::max(w.overlap_left, w.overlap_right);
+    if (lap > kDerailedOverlapIn) throw Derailed{{true, t, c.distance(t), i + 1, w.overlap_left >= w.overlap_right, lap}};
+  }
+}
+
 // calls the observer with a freshly evaluated workspace
 struct Emitter {
   const model::Model& m;
@@ -89,11 +102,13 @@ struct Emitter {
     check(t, x);
     model::evaluate(m, x, input_vector(in), d);
     observe(Sample{t, course.distance(t), x, d, in});
+    check_derailment(course, t, d);
   }
   // for an integrator that has just evaluated the model at (t, x) itself
   void operator()(double t, const State& x, const track::Inputs& in, const model::Data& evaluated) {
     check(t, x);
     observe(Sample{t, course.distance(t), x, evaluated, in});
+    check_derailment(course, t, evaluated);
   }
   void check(double t, const State& x) const {
     require_finite(course, t, x);
@@ -231,7 +246,9 @@ class NewtonStepper {
     model::derivative(m_, z, u1, d_, rate1);
     State r;
     for (int k = 0; k < kDof; ++k) {
-      r[2 * k] = z[2 * k] - x0[2 * k] - 0.5 * h_ * (x0[2 * k + 1] + z[2 * k + 1]);
+      // positions: the trapezoidal rule for the body, the theta rule for the trucks (theta_)
+      const double theta = k < kBodyDof ? 0.5 : theta_;
+      r[2 * k] = z[2 * k] - x0[2 * k] - h_ * ((1.0 - theta) * x0[2 * k + 1] + theta * z[2 * k + 1]);
       if (k < kBodyDof) {
         r[2 * k + 1] = z[2 * k + 1] - x0[2 * k + 1] - 0.5 * h_ * (rate0[2 * k + 1] + rate1[2 * k + 1]);
       } else {
@@ -264,6 +281,14 @@ class NewtonStepper {
   double h_;
   model::Data d_;
   State rate_ = State::Zero();  // x_1' at the current state
+  // The truck displacements' rule, q_n+1 = q_n + h ((1 - theta) v_n + theta v_n+1). Their
+  // velocities are algebraic; where saturated elements leave a truck equation depending on
+  // the position alone, the trapezoidal rule (theta = 1/2) does not damp the velocity that
+  // the position constraint dictates, which then alternates in sign and grows (seen: truck B
+  // yaw diverging when both of its axles flange one rail, runs 5/10, T/5, T/6, T/33).
+  // theta = 0.55 damps it; the added error is O((theta - 1/2) h): the sample run's peak at
+  // dt = 0.1 ms is 20,137 lb against 20,139 lb with the trapezoidal rule.
+  static constexpr double theta_ = 0.55;
   Coords scale_;
   State weight_;
   Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
@@ -298,10 +323,17 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
   require_in_range("duration_s", duration, 0.0, 1e6, "s");
   if (course.track == nullptr) throw InputError("track", "the course has no track");
   Emitter emit{m, course, observe, {}};
-  switch (s.method) {
-    case Integrator::full: return run_full(m, course, s, duration, x0, emit);
-    case Integrator::reduced_lagged: return run_reduced_lagged(m, course, s, duration, x0, emit);
-    case Integrator::reduced_newton: return run_reduced_newton(m, course, s, duration, x0, emit);
+  try {
+    switch (s.method) {
+      case Integrator::full: return run_full(m, course, s, duration, x0, emit);
+      case Integrator::reduced_lagged: return run_reduced_lagged(m, course, s, duration, x0, emit);
+      case Integrator::reduced_newton: return run_reduced_newton(m, course, s, duration, x0, emit);
+    }
+  } catch (const Derailed& stop) {
+    RunStats st;
+    st.derailment = stop.what;
+    st.simulated_time = stop.what.time;
+    return st;
   }
   return {};
 }

@@ -146,6 +146,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   summary["track_length_ft"] = units::in_to_ft(geometry.length());
   summary["superelevation_in"] = geometry.spec().superelevation;
   summary["steady_state"] = {{"iterations", steady.iterations}, {"residual", steady.residual}};
+  const integrate::Derailment& dr = result.stats.derailment;
+  summary["derailed"] = dr.occurred ? json{{"at_ft", units::in_to_ft(dr.distance)},
+                                           {"at_s", dr.time},
+                                           {"axle", dr.axle},
+                                           {"wheel", dr.left ? "left" : "right"},
+                                           {"overlap_in", dr.overlap}}
+                                    : json(nullptr);
   json jm = json::object();
   for (const auto& me : result.measures) {
     json e = {{"value", me.peak},       {"unit", me.unit},       {"at_ft", me.peak_at_ft},

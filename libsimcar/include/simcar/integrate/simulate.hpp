@@ -12,7 +12,9 @@
 ///  - `reduced-newton`: the improvement asked for in §6.2.2. The same reduced model, but each
 ///    step solves the trapezoidal rule on x_1 together with the algebraic truck equations
 ///    Q_T(x_1,n+1, x_2,n+1, u_n+1) = 0, by Newton to a tolerance, so the result depends on the
-///    step only through the trapezoidal error (second order).
+///    step only through the integration error. The truck displacements (whose velocities are
+///    algebraic) use the theta rule with theta = 0.55 instead of 1/2: the trapezoidal rule lets
+///    a velocity fixed by a position constraint oscillate and grow (simulate.cpp).
 ///    Singular cases: where saturated elements stop a truck equation from depending on its
 ///    velocity, the coupled system stays regular as long as the equation still depends on
 ///    its position (it then fixes the position, and the trapezoidal relation the velocity).
@@ -64,7 +66,22 @@ struct Sample {
 };
 using Observer = std::function<void(const Sample&)>;
 
+/// A wheel whose flange is more than this beyond initial flange contact has climbed over the
+/// rail head (the AAR flange is about 1 in deep): the car has derailed and the model of small
+/// motions about the track no longer holds, so the run ends there (a result, not an error).
+inline constexpr double kDerailedOverlapIn = 1.0;
+
+struct Derailment {
+  bool occurred = false;
+  double time = 0;       ///< s
+  double distance = 0;   ///< of axle 1, in
+  int axle = 0;          ///< 1-4
+  bool left = false;     ///< which wheel climbed
+  double overlap = 0;    ///< in
+};
+
 struct RunStats {
+  Derailment derailment;  ///< set when the run ended because a wheel climbed the rail
   long steps = 0;
   long evaluations = 0;   ///< model evaluations
   long jacobians = 0;     ///< Newton matrices formed (reduced-newton)
@@ -73,8 +90,9 @@ struct RunStats {
 };
 
 /// Integrates from x0 at t = 0 for `duration` s, calling `observe` at t = 0 and every output
-/// time. Throws NumericalError (with time, distance and the failing equation) when a solve
-/// fails or the state becomes non-finite.
+/// time. Ends early, with `derailment` set, when a wheel climbs past kDerailedOverlapIn.
+/// Throws NumericalError (with time, distance and the failing equation) when a solve fails or
+/// the state becomes non-finite or leaves the model's range.
 RunStats simulate(const model::Model& m, const Course& course, const Settings& s, double duration,
                   const model::State& x0, const Observer& observe);
 
