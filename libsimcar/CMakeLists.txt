@@ -4,6 +4,10 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp" @ONLY)
+# the report page's script, embedded as a string (io/report.cpp)
+file(READ src/io/report_page.js REPORT_PAGE_JS)
+configure_file(src/io/report_page_js.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/report_page_js.hpp" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/io/report_page.js)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
@@ -21,6 +25,8 @@ add_library(simcar
   src/io/scenario.cpp
   src/io/run.cpp
   src/io/batch.cpp
+  src/io/study.cpp
+  src/io/report.cpp
 )
 add_library(simcar::simcar ALIAS simcar)
 target_compile_features(simcar PUBLIC cxx_std_17)
@@ -31,6 +37,7 @@ target_include_directories(simcar PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(simcar PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME simcar)
 target_compile_definitions(simcar PRIVATE SIMCAR_VERSION_STRING="${PROJECT_VERSION}")
+target_include_directories(simcar PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 simcar_set_warnings(simcar)
 # GCC 12 reports a false "may be used uninitialized" inside odeint's copies of Eigen
 # fixed-size states (third-party headers, instantiated here)

@@ -26,6 +26,17 @@ if(TARGET simcar_cli)
   add_test(NAME app.run_sample COMMAND simcar_cli run --out ${CMAKE_CURRENT_BINARY_DIR}/run_sample)
   add_test(NAME app.run_bad_set COMMAND simcar_cli run --set track.nope=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
   set_tests_properties(app.run_bad_set PROPERTIES WILL_FAIL TRUE)
+  # a study and its report page, loaded in headless Chromium (the test command installs it)
+  find_program(CHROMIUM NAMES chromium chromium-browser)
+  if(CHROMIUM)
+    add_test(NAME report.page_in_chromium
+      COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM}
+              -DSTUDY=${CMAKE_CURRENT_SOURCE_DIR}/data/quick-study.json
+              -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/quick-study -P ${CMAKE_CURRENT_SOURCE_DIR}/run_report_page.cmake)
+    set_tests_properties(report.page_in_chromium PROPERTIES TIMEOUT 600)
+  else()
+    message(STATUS "chromium not found: the report page test is not built (bash .ci/test.sh installs it)")
+  endif()
   # every example scenario runs
   file(GLOB example_scenarios ${PROJECT_SOURCE_DIR}/examples/scenarios/*.json)
   foreach(scenario ${example_scenarios})

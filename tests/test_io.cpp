@@ -8,6 +8,7 @@
 
 #include "simcar/io/batch.hpp"
 #include "simcar/io/run.hpp"
+#include "simcar/io/study.hpp"
 
 using namespace simcar;
 namespace fs = std::filesystem;
@@ -124,4 +125,50 @@ TEST_CASE("a batch gives the same results on 1 and 2 threads, in input order", "
   CHECK_FALSE(one[3].ok);  // one bad run does not spoil the others
   CHECK(one[3].error.find("diverged") != std::string::npos);
   CHECK_FALSE(two[3].ok);
+}
+
+TEST_CASE("study files: grids expand, bad entries are named", "[io]") {
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_study";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto write = [&](const char* name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const auto ok = io::load_study(write("ok.json", R"({"runs": [{"id": "a", "set": {"speed_mph": 14}}],
+    "grids": [{"id": "g", "vary": {"track.curve_deg": [3, 5], "wheel_rail.mu": [0.375, 0.5, 0.6]}}]})"));
+  REQUIRE(ok.runs.size() == 7);
+  CHECK(ok.runs[0].id == "a");
+  CHECK(ok.runs[1].id == "g_3_0.375");
+  CHECK(ok.runs[6].id == "g_5_0.6");
+  CHECK_THROWS_WITH(io::load_study(write("k.json", R"({"runz": []})")), Catch::Contains("study.runz") && Catch::Contains("unknown key"));
+  CHECK_THROWS_WITH(io::load_study(write("d.json", R"({"runs": [{"id": "a"}, {"id": "a"}]})")), Catch::Contains("used twice"));
+  CHECK_THROWS_WITH(io::load_study(write("m.json", R"({"limits": [{"vary": "speed_mph", "from": 1, "to": 2, "measure": "wobble"}]})")),
+                    Catch::Contains("limits[0].measure") && Catch::Contains("wobble"));
+  CHECK_THROWS_WITH(io::load_study(write("e.json", R"({})")), Catch::Contains("no runs, grids or limits"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a limit search brackets the critical value by bisection", "[io]") {
+  io::LimitSearch s;
+  s.vary = "track.gauge_max_in";
+  s.from = 56.5;
+  s.to = 59.0;
+  s.tol = 0.1;
+  s.measure = "wheel_drop_with_rail_deflection";
+  s.set = {{"track.curve_deg", "10"}, {"track.perturbed_rail_lengths", "3"}};
+  const io::LimitResult r = io::find_limit(s);
+  REQUIRE(r.critical_value);
+  CHECK(r.bracket_high - r.bracket_low <= 0.1);
+  CHECK(*r.critical_value > 56.5);
+  CHECK(*r.critical_value < 59.0);
+  // the ends of the range were run first, and every probe is on the right side of the bracket
+  CHECK_FALSE(r.probes[0].crossed);
+  CHECK(r.probes[1].crossed);
+  for (const auto& p : r.probes) CHECK(p.crossed == (p.value >= r.bracket_high));
+  // a range with no crossing says so
+  s.to = 56.6;
+  const io::LimitResult none = io::find_limit(s);
+  CHECK_FALSE(none.critical_value);
+  CHECK(none.note.find("not crossed at both ends") != std::string::npos);
 }

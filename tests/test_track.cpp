@@ -85,8 +85,9 @@ TEST_CASE("amplitudes switch per segment, joint by joint, keeping rail and slope
   CHECK(g.rails_at(7 * kRail).y_left == Approx(2.0));
   CHECK(g.rails_at(8 * kRail).y_left == 0.0);                           // past the layout
   // the half rail before the switching joint carries the old amplitude, after it the new
-  CHECK(g.rails_at(4.75 * kRail).y_left == Approx(2.0 * JointShape(kRail, 30.0).at(0.25 * kRail).value));
-  CHECK(g.rails_at(4.25 * kRail).y_left == Approx(1.0 * JointShape(kRail, 30.0).at(0.25 * kRail).value));
+  const JointShape shape(kRail, ts.lateral_joint_length);
+  CHECK(g.rails_at(4.75 * kRail).y_left == Approx(2.0 * shape.at(0.25 * kRail).value));
+  CHECK(g.rails_at(4.25 * kRail).y_left == Approx(1.0 * shape.at(0.25 * kRail).value));
   // continuity at mid-rail where the amplitude changes
   const double mid = 4.5 * kRail, h = 1e-6;
   CHECK(std::fabs(g.rails_at(mid + h).y_left - g.rails_at(mid - h).y_left) < 1e-9);

@@ -6,15 +6,26 @@
 //   simcar check      the component check values of the report (Nadal limits, friction
 //                     moments, derived parameters, Table 5.2-1, element breakpoints)
 //   simcar --version
+//   simcar study STUDY.json --out DIR [--jobs N]
+//   simcar limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T] [--out DIR]
+//   simcar curve [SCENARIO.json] [--curves ...] [--mu ...] [--gauge ...] [--out DIR]
 // Exit codes: 0 done, 1 unexpected error, 2 bad input (usage, scenario), 3 the run failed
-// numerically (no result files are left behind).
+// numerically (no result files are left behind), 4 a study finished with failed runs.
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <cstring>
 #include <exception>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "simcar/io/run.hpp"
+#include "simcar/io/study.hpp"
 #include "simcar/simcar.hpp"
 
 namespace {
@@ -28,6 +39,14 @@ int usage(std::FILE* to) {
                "      [--dt S] [--set dotted.path=value ...]\n"
                "              run a scenario (default: the report's sample run), write\n"
                "              DIR/timeseries.csv and DIR/summary.json (DIR default: out)\n"
+               "  study STUDY.json --out DIR [--jobs N]\n"
+               "              run a study (lists, grids, limit searches); DIR/results.csv, results.json\n"
+               "  limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T]\n"
+               "      [--set path=value ...] [--out DIR]\n"
+               "              the critical value of FIELD for a derailment measure, by bisection\n"
+               "  curve [SCENARIO.json] [--curves 3,5,10] [--mu 0.375,0.5] [--gauge 56.5,57.5]\n"
+               "      [--set path=value ...] [--out DIR]\n"
+               "              steady curving forces per axle, solved as an equilibrium\n"
                "  defaults    print the default scenario (every field) as JSON\n"
                "  check       print the component check values of the 1983 report\n"
                "  --version   print the library version\n");
@@ -129,6 +148,174 @@ int run(int argc, char** argv) {
   return 0;
 }
 
+// the value after a flag
+std::string flag_value(int argc, char** argv, int& i, const char* flag) {
+  if (i + 1 >= argc) throw InputError(flag, "needs a value");
+  return argv[++i];
+}
+
+double flag_number(int argc, char** argv, int& i, const char* flag) {
+  const std::string v = flag_value(argc, argv, i, flag);
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (end == v.c_str() || *end != '\0' || !std::isfinite(x)) throw InputError(flag, "'" + v + "' is not a number");
+  return x;
+}
+
+int study(int argc, char** argv) {
+  std::string path, out;
+  int jobs = 0;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out") out = flag_value(argc, argv, i, "--out");
+    else if (a == "--jobs") jobs = static_cast<int>(flag_number(argc, argv, i, "--jobs"));
+    else if (a.rfind("--", 0) == 0) throw InputError(a, "unknown option (see simcar --help)");
+    else if (path.empty()) path = a;
+    else throw InputError(a, "only one study file can be given");
+  }
+  if (path.empty()) throw InputError("STUDY.json", "simcar study needs a study file");
+  if (out.empty()) throw InputError("--out", "simcar study needs --out DIR");
+  if (jobs < 0 || jobs > 1024) throw InputError("--jobs", "must be between 1 and 1024");
+  const io::Study st = io::load_study(path);
+  const bool tty = isatty(2) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  std::printf("simcar %s: study %s: %zu runs, %zu limit searches\n", version_string(), st.name.c_str(), st.runs.size(),
+              st.limits.size());
+  const auto progress = [&](int done, int total, int failed) {
+    if (!tty) return;
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double left = done > 0 ? spent / done * (total - done) : 0.0;
+    std::fprintf(stderr, "\r  %d/%d runs, %d failed, about %.0f s left   ", done, total, failed, left);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  const int failed = io::run_study(st, dir.empty() ? "." : dir, out, jobs, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("  done in %.1f s, %d failed; wrote %s/results.csv and %s/results.json\n", wall, failed, out.c_str(),
+              out.c_str());
+  return failed == 0 ? 0 : 4;
+}
+
+int limit(int argc, char** argv) {
+  io::LimitSearch s;
+  s.id = "limit";
+  std::string out;
+  bool have_from = false, have_to = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--vary") s.vary = flag_value(argc, argv, i, "--vary");
+    else if (a == "--from") s.from = flag_number(argc, argv, i, "--from"), have_from = true;
+    else if (a == "--to") s.to = flag_number(argc, argv, i, "--to"), have_to = true;
+    else if (a == "--measure") s.measure = flag_value(argc, argv, i, "--measure");
+    else if (a == "--tol") s.tol = flag_number(argc, argv, i, "--tol");
+    else if (a == "--out") out = flag_value(argc, argv, i, "--out");
+    else if (a == "--set") {
+      const std::string kv = flag_value(argc, argv, i, "--set");
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw InputError("--set", "'" + kv + "' is not of the form dotted.path=value");
+      s.set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (a.rfind("--", 0) == 0) throw InputError(a, "unknown option (see simcar --help)");
+    else if (s.scenario_path.empty()) s.scenario_path = a;
+    else throw InputError(a, "only one scenario file can be given");
+  }
+  if (s.vary.empty()) throw InputError("--vary", "needed: the dotted path of the field to vary");
+  if (!have_from || !have_to) throw InputError("--from/--to", "both ends of the range are needed");
+  if (!(s.tol > 0.0)) throw InputError("--tol", "must be > 0");
+  io::measure_index(s.measure);
+  // a --set value that is not JSON is a string
+  for (auto& [k, v] : s.set) {
+    const io::Scenario probe = io::load_scenario("", {k + "=" + v});
+    (void)probe;
+  }
+  const io::LimitResult r = io::find_limit(s, ".");
+  std::printf("simcar %s: limit of %s for %s\n", version_string(), s.vary.c_str(), s.measure.c_str());
+  for (const auto& p : r.probes)
+    std::printf("  %s = %-10g %s = %-10.4g %s\n", s.vary.c_str(), p.value, s.measure.c_str(), p.measure,
+                p.crossed ? "crossed" : "not crossed");
+  if (r.critical_value)
+    std::printf("  critical value: %.4g (bracket %.4g to %.4g)\n", *r.critical_value, r.bracket_low, r.bracket_high);
+  else
+    std::printf("  no critical value in [%g, %g]: %s\n", s.from, s.to, r.note.c_str());
+  if (!out.empty()) {
+    io::Study one;
+    one.name = "limit";
+    one.limits.push_back(s);
+    io::run_study(one, ".", out, 1);
+    std::filesystem::copy_file(std::filesystem::path(out) / "limits" / s.id / "limit.json",
+                               std::filesystem::path(out) / "limit.json",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::printf("  wrote %s/limit.json\n", out.c_str());
+  }
+  return 0;
+}
+
+int curve(int argc, char** argv) {
+  std::vector<double> curves{3, 5, 8, 10, 12, 15}, mus{0.375}, gauges{56.5};
+  std::string path, out;
+  std::vector<std::string> sets;
+  const auto list = [&](int& i, const char* flag) {
+    std::vector<double> v;
+    std::stringstream ss(flag_value(argc, argv, i, flag));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      char* end = nullptr;
+      const double x = std::strtod(item.c_str(), &end);
+      if (end == item.c_str() || *end != '\0') throw InputError(flag, "'" + item + "' is not a number");
+      v.push_back(x);
+    }
+    return v;
+  };
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--curves") curves = list(i, "--curves");
+    else if (a == "--mu") mus = list(i, "--mu");
+    else if (a == "--gauge") gauges = list(i, "--gauge");
+    else if (a == "--out") out = flag_value(argc, argv, i, "--out");
+    else if (a == "--set") sets.push_back(flag_value(argc, argv, i, "--set"));
+    else if (a.rfind("--", 0) == 0) throw InputError(a, "unknown option (see simcar --help)");
+    else path = a;
+  }
+  std::ostringstream csv;
+  csv << "curve_deg,mu,gauge_in,speed_mph,axle,left_lateral_force_lbf,right_lateral_force_lbf,left_vertical_lbf,"
+         "right_vertical_lbf,left_l_over_v,right_l_over_v,angle_of_attack_deg,lateral_in,yaw_moment_lbf_in\n";
+  std::printf("simcar %s: steady curving (right-hand curves: the left wheel is the outer one; L/V outward +)\n",
+              version_string());
+  std::printf("%6s %6s %6s %4s %9s %9s %7s %7s %7s %10s\n", "curve", "mu", "gauge", "axle", "L outer", "L inner",
+              "L/V out", "L/V in", "AoA deg", "M lb in");
+  for (double g : gauges)
+    for (double mu : mus)
+      for (double c : curves) {
+        std::vector<std::string> set = sets;
+        set.push_back("track.curve_deg=" + std::to_string(c));
+        set.push_back("wheel_rail.mu=" + std::to_string(mu));
+        set.push_back("track.gauge_min_in=" + std::to_string(g));
+        set.push_back("track.gauge_max_in=" + std::to_string(g));
+        set.push_back("track.perturbed_rail_lengths=0");
+        const io::Scenario s = io::load_scenario(path, set);
+        const auto axles = io::steady_curving(s);
+        for (int i = 0; i < 4; ++i) {
+          const auto& a = axles[static_cast<std::size_t>(i)];
+          const double lv_out = a.force_left / a.load_left, lv_in = -a.force_right / a.load_right;
+          std::printf("%6g %6g %6g %4d %9.0f %9.0f %7.3f %7.3f %7.3f %10.0f\n", c, mu, g, i + 1, a.force_left,
+                      a.force_right, lv_out, lv_in, a.angle_of_attack_deg, a.yaw_moment);
+          csv << c << ',' << mu << ',' << g << ',' << s.speed_mph << ',' << i + 1 << ',' << a.force_left << ','
+              << a.force_right << ',' << a.load_left << ',' << a.load_right << ',' << lv_out << ',' << lv_in << ','
+              << a.angle_of_attack_deg << ',' << a.lateral_in << ',' << a.yaw_moment << '\n';
+        }
+      }
+  if (!out.empty()) {
+    std::filesystem::create_directories(out);
+    const std::string file = (std::filesystem::path(out) / "curve.csv").string();
+    std::ofstream o(file + ".tmp");
+    o << csv.str();
+    o.close();
+    if (!o) throw InputError(file, "cannot write");
+    std::filesystem::rename(file + ".tmp", file);
+    std::printf("wrote %s\n", file.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,6 +324,9 @@ int main(int argc, char** argv) {
     const std::string cmd = argv[1];
     if (cmd == "check") return check();
     if (cmd == "run") return run(argc, argv);
+    if (cmd == "study") return study(argc, argv);
+    if (cmd == "limit") return limit(argc, argv);
+    if (cmd == "curve") return curve(argc, argv);
     if (cmd == "defaults") {
       std::printf("%s\n", io::to_json_string(io::load_scenario("", {})).c_str());
       return 0;

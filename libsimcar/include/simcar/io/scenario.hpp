@@ -31,7 +31,7 @@ struct TrackScenario {
   double sine_double_amplitude_in = 0.0;        ///< its peak-to-peak amplitude (0 = none)
   double rail_length_ft = 39.0;
   std::string joints = "staggered";             ///< "staggered" or "symmetric"
-  double lateral_joint_length_in = 30.0;        ///< x_J of the cusps (provisional, SPEC §5)
+  double lateral_joint_length_in = 114.0;       ///< x_J of the cusps (calibrated, track/geometry.hpp)
   double vertical_joint_length_in = 43.0;       ///< x_J of the low joints (provisional)
   int lead_in_rail_lengths = 2;                 ///< steady curve before the perturbations (§5.2.1)
   int perturbed_rail_lengths = 10;              ///< perturbed track after the lead-in

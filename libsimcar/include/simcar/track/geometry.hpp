@@ -47,10 +47,13 @@ struct TrackSpec {
   double gauge = 56.5;               ///< nominal gauge, in (the gauge between joints)
   double rail_length = 39.0 * 12.0;  ///< L, in
   bool staggered = true;             ///< right rail's joints offset by L/2 from the left's
-  /// x_J of the lateral cusps, in. **Provisional** (SPEC §5: no value is given): 30 in, the
-  /// lateral beam-on-elastic-foundation length of 132 lb rail; to be fixed by one stated
-  /// calibration against the sample run.
-  double lateral_joint_length = 30.0;
+  /// x_J of the lateral cusps, in. The report gives no value (SPEC §5). **Calibration**
+  /// (named, docs/reproduction.md): 114 in, the value at which the sample run (5 deg, gauge
+  /// 56.5/58.0 in, 15 mph balanced, mu 0.5) just touches incipient wheel drop with rail
+  /// deflection, as §6.1.3 states it does ("5 deg with 56.5/58.0 touches the limit"). Found
+  /// with `simcar limit --vary track.lateral_joint_length_in` (113.6 to 114.7 in); held fixed
+  /// for every other run.
+  double lateral_joint_length = 114.0;
   /// x_J of the vertical low joints, in. **Provisional**: 43 in, the vertical beam-on-elastic-
   /// foundation length of 132 lb rail (I = 88 in^4, k = 3,000 lb/in^2).
   double vertical_joint_length = 43.0;

@@ -1,0 +1,16 @@
+#pragma once
+/// \file report.hpp
+/// The report of a study: DIR/report.html, one self-contained page (inline data, SVG drawn by
+/// a small script, no network): the comparison with each stated result of the 1983 report
+/// (SPEC §8) with a verdict, the regenerated limit tables beside the report's, and the plots
+/// (time histories of any run, peak force against gauge and friction, the wheel-drop cross
+/// plot with the rail-restraint line, wavelength plots, roll against speed).
+
+#include <string>
+
+namespace simcar::io {
+
+/// Reads DIR/results.json and DIR/runs/*/ (as run_study writes them) and writes DIR/report.html.
+void write_report(const std::string& out_dir);
+
+}  // namespace simcar::io

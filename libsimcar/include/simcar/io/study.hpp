@@ -1,0 +1,87 @@
+#pragma once
+/// \file study.hpp
+/// Studies: many runs of one car (a list, a grid of any scenario fields crossed, and searches
+/// for the critical value of one field), and steady curving tables (§5.3).
+///
+/// A study file (docs/study.md):
+///   { "name": "...", "description": "...",
+///     "runs":   [ "scenario.json", {"id": "a", "scenario": "s.json", "set": {"speed_mph": 14}} ],
+///     "grids":  [ {"id": "g", "scenario": "s.json", "set": {...},
+///                  "vary": {"track.curve_deg": [3, 5, 10], "track.gauge_max_in": [57.5, 58.0]}} ],
+///     "limits": [ {"id": "l", "scenario": "s.json", "set": {...}, "vary": "track.gauge_max_in",
+///                  "from": 56.5, "to": 59.0, "measure": "wheel_drop_with_rail_deflection",
+///                  "tol": 0.05} ] }
+/// Scenario paths are relative to the study file; "set" values are any scenario fields by
+/// dotted path.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "simcar/io/batch.hpp"
+
+namespace simcar::io {
+
+/// One run of a study: an id, the scenario file (may be empty: defaults) and the overrides.
+struct StudyRun {
+  std::string id;
+  std::string scenario_path;
+  std::vector<std::pair<std::string, std::string>> set;  ///< dotted path, JSON value text
+};
+
+/// A search for the value of `vary` at which `measure` first crosses its threshold.
+struct LimitSearch {
+  std::string id;
+  std::string scenario_path;
+  std::vector<std::pair<std::string, std::string>> set;
+  std::string vary;
+  double from = 0, to = 0, tol = 0.01;
+  std::string measure;
+};
+
+struct Study {
+  std::string name, description;
+  std::vector<StudyRun> runs;    ///< the list, then the grids expanded
+  std::vector<LimitSearch> limits;
+};
+
+/// Reads a study file; throws InputError naming the file, the path and the problem.
+Study load_study(const std::string& path);
+
+/// The measures by name (roll_exceeds_5deg, wheel_lift, rail_climb, wheel_drop_rigid,
+/// wheel_drop_with_rail_deflection); throws InputError for another name.
+int measure_index(const std::string& name);
+
+struct LimitProbe {
+  double value;         ///< the field's value
+  double measure;       ///< the measure's value there
+  bool crossed;         ///< threshold crossed (or the car derailed)
+};
+struct LimitResult {
+  LimitSearch search;
+  std::optional<double> critical_value;  ///< the midpoint of the final bracket; none if no crossing in range
+  double bracket_low = 0, bracket_high = 0;
+  std::vector<LimitProbe> probes;        ///< every run made, in order
+  std::string note;                      ///< why there is no critical value, when there is none
+};
+
+/// Bracketing and bisection on `vary` between `from` and `to` until the bracket is narrower
+/// than `tol`. A derailment counts as crossing. Throws on a failed run.
+LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = ".");
+
+/// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json).
+/// jobs <= 0: all cores. Returns the number of failed runs.
+int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
+              const Progress& progress = {});
+
+/// Steady curving (§5.3) of a scenario's car on its curve, solved as an equilibrium.
+struct AxleSteady {
+  double force_left, force_right;     ///< lateral force on each rail, lb (+ toward the left)
+  double load_left, load_right;       ///< vertical, lb
+  double angle_of_attack_deg;         ///< psi_i relative to the track
+  double lateral_in;                  ///< y_i relative to the track centreline
+  double yaw_moment;                  ///< lb in
+};
+std::array<AxleSteady, 4> steady_curving(const Scenario& s);
+
+}  // namespace simcar::io

@@ -1,0 +1,352 @@
+// The study report page: see simcar/io/report.hpp.
+#include "simcar/io/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "report_page_js.hpp"  // generated from report_page.js
+#include "simcar/error.hpp"
+#include "simcar/version.hpp"
+
+namespace simcar::io {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// the channels a run's trace keeps for the page (every tenth row of timeseries.csv)
+const char* kTraceChannels[] = {"distance_ft",
+                                "axle1_lateral_in",
+                                "axle1_semi_clearance_in",
+                                "axle1_left_lateral_force_lbf",
+                                "axle1_right_lateral_force_lbf",
+                                "axle1_left_l_over_v",
+                                "axle1_right_l_over_v",
+                                "truck_a_left_wheel_vertical_force_lbf",
+                                "truck_a_right_wheel_vertical_force_lbf",
+                                "axle1_left_flange_overlap_in",
+                                "axle1_right_flange_overlap_in",
+                                "axle1_left_force_per_drop_distance_lbf_per_in",
+                                "axle1_right_drop_distance_in",
+                                "body_roll_deg"};
+
+json read_trace(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) return nullptr;
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
+  std::vector<int> pick;
+  json columns = json::array();
+  for (const char* c : kTraceChannels) {
+    const auto it = std::find(names.begin(), names.end(), c);
+    if (it == names.end()) return nullptr;
+    pick.push_back(static_cast<int>(it - names.begin()));
+    columns.push_back(c);
+  }
+  json rows = json::array();
+  std::string line;
+  for (long k = 0; std::getline(in, line); ++k) {
+    if (k % 10 != 0) continue;
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string f; std::getline(ls, f, ',');) v.push_back(std::strtod(f.c_str(), nullptr));
+    json row = json::array();
+    for (int p : pick) row.push_back(p < static_cast<int>(v.size()) ? std::round(v[static_cast<std::size_t>(p)] * 1e4) / 1e4 : 0.0);
+    rows.push_back(row);
+  }
+  return {{"columns", columns}, {"rows", rows}};
+}
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string fmt(double v, int digits = 4) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+struct Row {
+  std::string section, statement, report, ours, verdict, note;
+};
+
+}  // namespace
+
+void write_report(const std::string& out_dir) {
+  const fs::path dir(out_dir);
+  std::ifstream in(dir / "results.json");
+  if (!in) throw InputError((dir / "results.json").string(), "no study results to report");
+  const json results = json::parse(in);
+
+  // the runs, with the fields the plots group by and their traces
+  std::map<std::string, json> by_id;
+  json runs = json::array();
+  for (const json& r : results.at("runs")) {
+    json e = {{"id", r.at("id")}, {"status", r.at("status")}, {"description", r.value("description", "")}};
+    if (r.at("status") != "failed") {
+      std::ifstream sj(dir / "runs" / r.at("id").get<std::string>() / "summary.json");
+      if (sj) {
+        const json s = json::parse(sj);
+        const json& t = s.at("scenario").at("track");
+        e["curve_deg"] = t.at("curve_deg");
+        e["gauge_min_in"] = t.at("gauge_min_in");
+        e["gauge_max_in"] = t.at("gauge_max_in");
+        e["crosslevel_cusp_in"] = t.at("crosslevel_cusp_in");
+        e["sine_wavelength_ft"] = t.at("sine_wavelength_ft");
+        e["sine_double_amplitude_in"] = t.at("sine_double_amplitude_in");
+        e["mu"] = s.at("scenario").at("wheel_rail").at("mu");
+        e["speed_mph"] = s.at("scenario").at("speed_mph");
+        e["peak_force"] = s.at("peaks").at("axle1_left_lateral_force_lbf").at("max");
+        e["inner_l_over_v"] = s.at("peaks").at("axle1_right_l_over_v").at("max");
+        e["roll"] = s.at("measures").at("roll_exceeds_5deg").at("value");
+        e["measures"] = s.at("measures");
+        const double sine = t.at("sine_double_amplitude_in"), xl = t.at("crosslevel_cusp_in");
+        const double cusp = t.at("gauge_max_in").get<double>() - t.at("gauge_min_in").get<double>();
+        e["kind"] = sine > 0 ? "sine" : xl > 0 ? (t.at("curve_deg").get<double>() == 0.0 ? "rock" : "xlevel")
+                                             : cusp > 0 ? "cusp" : "steady";
+      }
+      e["trace"] = read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv");
+    }
+    by_id[r.at("id").get<std::string>()] = e;
+    runs.push_back(e);
+  }
+  std::map<std::string, json> limit;
+  for (const json& l : results.at("limits")) limit[l.at("id").get<std::string>()] = l;
+  const auto lim = [&](const std::string& id) -> std::optional<double> {
+    const auto it = limit.find(id);
+    if (it == limit.end() || it->second.at("critical_value").is_null()) return std::nullopt;
+    return it->second.at("critical_value").get<double>();
+  };
+  const auto run = [&](const std::string& id) -> const json* {
+    const auto it = by_id.find(id);
+    return it == by_id.end() || !it->second.contains("measures") ? nullptr : &it->second;
+  };
+  const auto crossed = [&](const json* r, const char* m) { return r->at("measures").at(m).at("crossed").get<bool>(); };
+
+  // --- the comparison with every stated result (SPEC §8) ------------------------------------
+  std::vector<Row> rows;
+  const auto na = [&](const std::string& sec, const std::string& st, const std::string& rep) {
+    rows.push_back({sec, st, rep, "not in this study", "n/a", ""});
+  };
+  if (const json* r = run("steady-10-15-0375")) {
+    const double v = r->at("inner_l_over_v");
+    rows.push_back({"5.3", "10 deg curve, mu 0.375, 56.5 in gauge: leading inner wheel L/V", "about 0.34", fmt(v, 3),
+                    std::fabs(v - 0.34) <= 0.03 ? "agrees" : "differs", ""});
+  } else na("5.3", "leading inner wheel L/V, 10 deg", "about 0.34");
+  {
+    double worst = 0;
+    bool any = false;
+    for (const auto& [id, e] : by_id)
+      if (e.value("kind", "") == "cusp" && e.value("mu", 0.0) == 0.375 && e.value("speed_mph", 0.0) == 15.0 &&
+          e.value("gauge_min_in", 0.0) == 56.5 && e.value("gauge_max_in", 0.0) - e.value("gauge_min_in", 0.0) <= 2.0 + 1e-9) {
+        worst = std::max(worst, e.at("peak_force").get<double>());
+        any = true;
+      }
+    if (any)
+      rows.push_back({"5.4", "mu 0.375, 15 mph balanced, min gauge 56.5, cusps up to 2 in: peak outer force well below Nadal's 34,568 lb",
+                      "well below 34,568 lb", fmt(worst, 5) + " lb (largest)", worst < 0.9 * 34568 ? "agrees" : "differs",
+                      ""});
+  }
+  if (const json* r = run("5-16"))
+    rows.push_back({"6.1.3", "5 deg, gauge 56.5/58.0: touches the limit of incipient wheel drop",
+                    "touches (margin about 0)",
+                    fmt(r->at("measures").at("wheel_drop_with_rail_deflection").at("value").get<double>(), 3) + " in margin",
+                    "calibrated", "x_J of the cusps is fixed by this result"});
+  if (const json* r = run("10-7"))
+    rows.push_back({"6.1.3", "10 deg with 56.0/57.75: exceeds the limit", "exceeds",
+                    crossed(r, "wheel_drop_with_rail_deflection") ? "exceeds" : "does not exceed",
+                    crossed(r, "wheel_drop_with_rail_deflection") ? "agrees" : "differs", ""});
+  if (const json* a = run("15-8"); a && run("15-9")) {
+    const bool both = crossed(a, "wheel_drop_with_rail_deflection") && crossed(run("15-9"), "wheel_drop_with_rail_deflection");
+    rows.push_back({"6.1.3", "15 deg with 57.75: exceeds the limit for both minimum gauges (56.5, 56.0)", "exceeds both",
+                    both ? "exceeds both" : "not both", both ? "agrees" : "differs", ""});
+  }
+  if (const json* a = run("15-10"); a && run("15-11")) {
+    const bool c10 = crossed(a, "wheel_drop_with_rail_deflection"), c11 = crossed(run("15-11"), "wheel_drop_with_rail_deflection");
+    rows.push_back({"6.1.3", "15 deg with 57.5 (min 56.0 and 57.0): does not exceed", "does not exceed",
+                    std::string(c10 ? "56.0/57.5 exceeds" : "56.0/57.5 does not") + ", " +
+                        (c11 ? "57.0/57.5 exceeds" : "57.0/57.5 does not"),
+                    !c10 && !c11 ? "agrees" : "differs", ""});
+  }
+  struct Band {
+    const char* name;
+    std::vector<int> curves;
+    const char* min;
+    double report;
+  };
+  for (const Band& b : {Band{"0-5 deg", {0, 3, 5}, "560", 57.75}, Band{"5-10 deg", {5, 8, 10}, "565", 57.75},
+                        Band{"10-15 deg", {10, 12, 15}, "565", 57.5}}) {
+    std::optional<double> least;
+    for (int c : b.curves)
+      if (const auto v = lim("gauge-" + std::to_string(c) + "deg-min" + b.min)) least = least ? std::min(*least, *v) : *v;
+    if (least)
+      rows.push_back({"6.1.3", std::string("largest maximum gauge without incipient wheel drop, ") + b.name + " (min " +
+                                   (std::string(b.min) == "560" ? "56.0" : "56.5") + " in)",
+                      fmt(b.report) + " in", fmt(*least, 4) + " in (least over the band)",
+                      std::fabs(*least - b.report) <= 0.125 ? "agrees" : "differs", ""});
+  }
+  if (const json* r = run("x-6")) {
+    rows.push_back({"5.5", "10 deg, 56.5/57.75, crosslevel cusps 5/8 in, 15 mph: body roll above 5 deg", "above 5 deg",
+                    fmt(r->at("roll").get<double>(), 3) + " deg", crossed(r, "roll_exceeds_5deg") ? "agrees" : "differs",
+                    ""});
+    rows.push_back({"5.5", "... full unloading of the outer wheel", "wheel lift",
+                    fmt(r->at("measures").at("wheel_lift").at("value").get<double>(), 5) + " lb least load",
+                    crossed(r, "wheel_lift") ? "agrees" : "differs", ""});
+    rows.push_back({"5.5", "... rail climb (overlap past 0.1 in, L/V about 2)", "climbs",
+                    fmt(r->at("measures").at("rail_climb").at("value").get<double>(), 3) + " in overlap",
+                    crossed(r, "rail_climb") ? "agrees" : "differs", ""});
+  }
+  if (const json* a = run("x-2"); a && run("x-3")) {
+    const bool climbs = crossed(a, "rail_climb") || crossed(run("x-3"), "rail_climb");
+    rows.push_back({"5.5", "crosslevel cusps 1/2 in (14, 15 mph): no climb", "no climb", climbs ? "climbs" : "no climb",
+                    climbs ? "differs" : "agrees", ""});
+  }
+  struct Crit {
+    int curve, wl;
+    double report;
+  };
+  for (const Crit& c : {Crit{0, 39, 1.33}, Crit{0, 50, 1.25}, Crit{0, 75, 3.25}, Crit{0, 90, 4.5}, Crit{5, 39, 1.0},
+                        Crit{5, 50, 1.25}, Crit{5, 75, 3.25}, Crit{5, 90, 4.5}, Crit{10, 50, 1.0}, Crit{10, 75, 2.7},
+                        Crit{10, 90, 3.75}}) {
+    const auto v = lim("sine-" + std::to_string(c.curve) + "deg-" + std::to_string(c.wl) + "ft");
+    if (!v) continue;
+    rows.push_back({"6.1.5", "critical double amplitude, " + std::to_string(c.curve) + " deg, " + std::to_string(c.wl) +
+                                 " ft, 57.75 in, 25 mph",
+                    fmt(c.report) + " in", fmt(*v, 3) + " in", std::fabs(*v / c.report - 1.0) <= 0.15 ? "agrees" : "differs",
+                    fmt(100.0 * (*v / c.report - 1.0), 2) + " %"});
+  }
+  struct Force {
+    const char* id;
+    const char* what;
+    double report;
+  };
+  for (const Force& f : {Force{"T-3", "tangent, 90 ft, 5 in p/p, 58.0 in", 19000}, Force{"T-7", "tangent, 90 ft, 3 in p/p, 58.0 in", 16000},
+                         Force{"T-2", "tangent, 90 ft, 3 in p/p, 56.5 in", 12000}})
+    if (const json* r = run(f.id)) {
+      const double v = r->at("peak_force");
+      rows.push_back({"5.6", std::string("peak lateral force, ") + f.what, "about " + fmt(f.report, 5) + " lb",
+                      fmt(v, 5) + " lb", std::fabs(v / f.report - 1.0) <= 0.15 ? "agrees" : "differs",
+                      fmt(100.0 * (v / f.report - 1.0), 2) + " %"});
+    }
+  if (const auto v = lim("sine-0deg-50ft"))
+    rows.push_back({"5.6", "Fig. 5.6-10: 50 ft tangent, critical amplitude from the spreading force", "1.29 in",
+                    fmt(*v, 3) + " in", std::fabs(*v / 1.29 - 1.0) <= 0.15 ? "agrees" : "differs", ""});
+  {
+    double best = -1, at = 0;
+    for (const auto& [id, e] : by_id)
+      if (e.value("kind", "") == "rock" && e.value("crosslevel_cusp_in", 0.0) == 1.0 && e.value("roll", 0.0) > best) {
+        best = e.at("roll");
+        at = e.at("speed_mph");
+      }
+    if (best >= 0)
+      rows.push_back({"2.2", "roll resonance of the car on 39 ft staggered jointed rail (1 in low joints)",
+                      "within 10-25 mph", fmt(at, 3) + " mph (peak roll " + fmt(best, 3) + " deg)",
+                      at > 10 && at < 25 ? "agrees" : "differs", "the speeds run: 10-25 mph"});
+  }
+
+  // --- the limit tables beside the report's -------------------------------------------------
+  json gauge_limits = json::array(), sine_limits = json::array();
+  std::ostringstream gauge_table, sine_table;
+  gauge_table << "<table><tr><th>curve, deg</th><th>simcar, min 56.0 in</th><th>simcar, min 56.5 in</th><th>report "
+                 "(§6.1.3)</th></tr>";
+  json p560 = json::array(), p565 = json::array();
+  for (int c : {0, 3, 5, 8, 10, 12, 15}) {
+    const auto a = lim("gauge-" + std::to_string(c) + "deg-min560"), b = lim("gauge-" + std::to_string(c) + "deg-min565");
+    if (!a && !b) continue;
+    if (a) p560.push_back({c, *a});
+    if (b) p565.push_back({c, *b});
+    const char* rep = c <= 5 ? "56.0 to 57.75" : c <= 10 ? "56.5 to 57.75" : "56.5 to 57.5";
+    gauge_table << "<tr><td>" << c << "</td><td>" << (a ? fmt(*a, 4) : "none in range") << "</td><td>"
+                << (b ? fmt(*b, 4) : "none in range") << "</td><td>" << rep << "</td></tr>";
+  }
+  gauge_table << "</table>";
+  gauge_limits.push_back({{"gauge_min_in", 56.0}, {"points", p560}});
+  gauge_limits.push_back({{"gauge_min_in", 56.5}, {"points", p565}});
+  const json gauge_report = json::array({{0, 57.75}, {5, 57.75}, {10, 57.75}, {10, 57.5}, {15, 57.5}});
+  sine_table << "<table><tr><th>curve, deg</th><th>wavelength, ft</th><th>simcar, in p/p</th><th>report (§6.1.5), in "
+                "p/p</th></tr>";
+  const std::map<int, std::map<int, double>> report_sine{{0, {{39, 1.33}, {50, 1.25}, {75, 3.25}, {90, 4.5}}},
+                                                         {5, {{39, 1.0}, {50, 1.25}, {75, 3.25}, {90, 4.5}}},
+                                                         {10, {{50, 1.0}, {75, 2.7}, {90, 3.75}}}};
+  json sine_report = json::array();
+  for (const auto& [c, wls] : report_sine) {
+    json ours = json::array(), theirs = json::array();
+    for (const auto& [wl, rep] : wls) {
+      const auto v = lim("sine-" + std::to_string(c) + "deg-" + std::to_string(wl) + "ft");
+      theirs.push_back({wl, rep});
+      if (v) ours.push_back({wl, *v});
+      sine_table << "<tr><td>" << c << "</td><td>" << wl << "</td><td>" << (v ? fmt(*v, 3) : "-") << "</td><td>" << rep
+                 << "</td></tr>";
+    }
+    sine_limits.push_back({{"curve_deg", c}, {"points", ours}});
+    sine_report.push_back({{"curve_deg", c}, {"points", theirs}});
+  }
+  sine_table << "</table>";
+
+  const json data = {{"runs", runs},
+                     {"gauge_limits", gauge_limits},
+                     {"gauge_report", gauge_report},
+                     {"sine_limits", sine_limits},
+                     {"sine_report", sine_report}};
+  int agree = 0, differ = 0;
+  std::ostringstream table;
+  table << "<table><tr><th>§</th><th>stated result</th><th>report</th><th>simcar</th><th>verdict</th><th>note</th></tr>";
+  for (const Row& r : rows) {
+    agree += r.verdict == "agrees";
+    differ += r.verdict == "differs";
+    table << "<tr class=\"" << r.verdict << "\"><td>" << r.section << "</td><td>" << esc(r.statement) << "</td><td>"
+          << esc(r.report) << "</td><td>" << esc(r.ours) << "</td><td>" << r.verdict << "</td><td>" << esc(r.note)
+          << "</td></tr>";
+  }
+  table << "</table>";
+  std::string payload = data.dump();
+  // keep the embedded JSON from closing its script element
+  for (std::size_t p = 0; (p = payload.find("</", p)) != std::string::npos; p += 3) payload.replace(p, 2, "<\\/");
+
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>simcar: "
+       << esc(results.value("study", "study")) << "</title><style>"
+       << "body{font-family:sans-serif;margin:1.5em;max-width:1500px}table{border-collapse:collapse;margin:1em 0}"
+       << "td,th{border:1px solid #bbb;padding:3px 7px;font-size:13px;text-align:left}"
+       << "tr.agrees td:nth-child(5){color:#1a7f1a}tr.differs td:nth-child(5){color:#b00;font-weight:bold}"
+       << "tr.calibrated td:nth-child(5){color:#a60}svg.plot{margin:4px;border:1px solid #eee}"
+       << ".title{font-size:12px;font-weight:bold}.tick{font-size:10px;fill:#555}.label{font-size:11px}"
+       << ".legend{font-size:10px}.frame{fill:none;stroke:#999}</style></head><body>\n"
+       << "<h1>simcar: " << esc(results.value("study", "study")) << "</h1><p>" << esc(results.value("description", ""))
+       << "</p><p>simcar " << version_string() << ". " << runs.size() << " runs, " << limit.size()
+       << " limit searches. Stated results: " << agree << " agree, " << differ << " differ.</p>\n"
+       << "<h2>The report's stated results</h2>" << table.str() << "\n<h2>Gauge limits (§6.1.3)</h2>"
+       << gauge_table.str() << "\n<h2>Critical sinusoid amplitudes (§6.1.5)</h2>" << sine_table.str()
+       << "\n<h2>Time histories (Figs. 5.2-1 to 5.2-11)</h2><p>run <select id=\"run-select\"></select> <span "
+          "id=\"history-title\"></span></p><div id=\"histories\"></div>\n<h2>The study</h2><div id=\"study-plots\"></div>\n"
+       << "<script>window.SIMCAR_DATA=" << payload << ";</script>\n<script>" << kReportPageJs << "</script>\n"
+       << "</body></html>\n";
+  const fs::path path = dir / "report.html", tmp = dir / "report.html.tmp";
+  {
+    std::ofstream o(tmp);
+    o << html.str();
+    if (!o) throw InputError(path.string(), "writing the report failed");
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace simcar::io
