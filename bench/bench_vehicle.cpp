@@ -52,7 +52,7 @@ const Matched& matched() {
     const io::Scenario s = sample();
     r.reduced_reference = peak(s, "reduced-newton", 1e-4);
     r.full_reference = peak(s, "full", 1e-3, 1e-10);
-    for (double dt : {5e-3, 4e-3, 3e-3, 2.5e-3, 2e-3, 1.5e-3, 1e-3, 7.5e-4, 5e-4}) {
+    for (double dt : {2e-2, 1e-2, 5e-3, 4e-3, 3e-3, 2.5e-3, 2e-3, 1.5e-3, 1e-3, 7.5e-4, 5e-4}) {
       const double e = std::fabs(peak(s, "reduced-newton", dt) / r.reduced_reference - 1.0);
       if (e <= 0.01) {
         r.newton_dt = dt;
@@ -227,17 +227,19 @@ BENCHMARK_CAPTURE(BM_Speed, full, "full")
 void BM_BatchThroughput(benchmark::State& state) {
   std::vector<io::BatchItem> items;
   for (double curve : {3.0, 5.0, 8.0, 10.0, 15.0})
-    for (double gauge_max : {57.5, 58.0}) {
-      io::Scenario s = at_matched(sample(), "reduced-newton");
-      s.track.curve_deg = curve;
-      s.track.gauge_max_in = gauge_max;
-      items.push_back({s, {}});
-    }
+    for (double gauge_max : {57.5, 58.0})
+      for (double mu : {0.375, 0.5}) {
+        io::Scenario s = at_matched(sample(), "reduced-newton");
+        s.track.curve_deg = curve;
+        s.track.gauge_max_in = gauge_max;
+        s.wheel_rail.friction = mu;
+        items.push_back({s, {}});
+      }
   long runs = 0;
   for (auto _ : state) runs += static_cast<long>(io::run_batch(items, static_cast<int>(state.range(0))).size());
   state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_BatchThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_BatchThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 

@@ -202,7 +202,9 @@ void write_report(const std::string& out_dir) {
       rows.push_back({"6.1.3", std::string("largest maximum gauge without incipient wheel drop, ") + b.name + " (min " +
                                    (std::string(b.min) == "560" ? "56.0" : "56.5") + " in)",
                       fmt(b.report) + " in", fmt(*least, 4) + " in (least over the band)",
-                      std::fabs(*least - b.report) <= 0.125 ? "agrees" : "differs", ""});
+                      *least >= b.report - 0.05 && *least < b.report + 0.25 ? "agrees" : "differs",
+                      "the report's gauges step by 0.25 in: agrees when its value passes and the next step fails "
+                      "(within the 0.05 in bisection tolerance)"});
   }
   if (const json* r = run("x-6")) {
     rows.push_back({"5.5", "10 deg, 56.5/57.75, crosslevel cusps 5/8 in, 15 mph: body roll above 5 deg", "above 5 deg",
