@@ -117,26 +117,15 @@ struct Recorded {
 const Recorded& recorded() {
   static const Recorded r = [] {
     Recorded rec;
-    const io::Scenario s = sample();
-    const WheelRailParams wp = io::resolved_wheel_rail(s);
-    const track::Geometry g(io::track_spec(s, s.vehicle));
-    const double v = units::mph_to_in_s(s.speed_mph);
-    const auto car = track::CarGeometry::of(s.vehicle, wp, g.spec());
-    const model::Model m = model::make_model(s.vehicle, wp, v, car.nominal_semi_clearance);
-    const integrate::Course c{&g, car, 0.0, v};
-    const auto a = c.inputs(0.0).vector();
-    model::InputVector u0;
-    for (int i = 0; i < model::kInputs; ++i) u0[i] = a[i];
+    const io::Prepared p(sample());
     integrate::Settings set;
     set.dt = 1e-3;  // states recorded every 20 steps: 20 ms apart
     long k = 0;
-    integrate::simulate(m, c, set, g.length() / v, integrate::solve_steady(m, u0).x, [&](const integrate::Sample& smp) {
+    const integrate::SteadyState st = integrate::solve_steady(p.model, p.start_inputs());
+    integrate::simulate(p.model, p.course(), set, p.geometry.length() / p.speed, st.x, [&](const integrate::Sample& smp) {
       if (k++ % 20 != 0) return;
       rec.x.push_back(smp.state);
-      const auto b = smp.inputs.vector();
-      model::InputVector u;
-      for (int i = 0; i < model::kInputs; ++i) u[i] = b[i];
-      rec.u.push_back(u);
+      rec.u.push_back(integrate::input_vector(smp.inputs));
     });
     return rec;
   }();
@@ -144,14 +133,12 @@ const Recorded& recorded() {
 }
 
 void BM_ModelEvaluate(benchmark::State& state) {
-  const io::Scenario s = sample();
-  const WheelRailParams wp = io::resolved_wheel_rail(s);
-  const model::Model m = model::make_model(s.vehicle, wp, units::mph_to_in_s(15.0), wp.semi_clearance(56.5));
+  const io::Prepared p(sample());
   const Recorded& r = recorded();
   model::Data d;
   std::size_t i = 0;
   for (auto _ : state) {
-    model::evaluate(m, r.x[i], r.u[i], d);
+    model::evaluate(p.model, r.x[i], r.u[i], d);
     benchmark::DoNotOptimize(d.acceleration);
     i = (i + 1) % r.x.size();
   }
@@ -162,11 +149,7 @@ BENCHMARK(BM_ModelEvaluate);
 // one step: a window of 20 steps of the integrator from a recorded state, per iteration
 void BM_IntegratorStep(benchmark::State& state, const char* integrator) {
   const io::Scenario s = at_matched(sample(), integrator);
-  const WheelRailParams wp = io::resolved_wheel_rail(s);
-  const track::Geometry g(io::track_spec(s, s.vehicle));
-  const double v = units::mph_to_in_s(s.speed_mph);
-  const auto car = track::CarGeometry::of(s.vehicle, wp, g.spec());
-  const model::Model m = model::make_model(s.vehicle, wp, v, car.nominal_semi_clearance);
+  const io::Prepared p(s);
   const Recorded& r = recorded();
   integrate::Settings set;
   set.method = integrate::integrator_from_string(integrator);
@@ -178,8 +161,9 @@ void BM_IntegratorStep(benchmark::State& state, const char* integrator) {
   long steps = 0;
   for (auto _ : state) {
     // the recorded states are 20 ms apart along the run; start each window at one of them
-    const integrate::Course c{&g, car, 0.02 * static_cast<double>(i) * v, v};
-    steps += integrate::simulate(m, c, set, window, r.x[i], [](const integrate::Sample&) {}).steps;
+    integrate::Course c = p.course();
+    c.start = 0.02 * static_cast<double>(i) * p.speed;
+    steps += integrate::simulate(p.model, c, set, window, r.x[i], [](const integrate::Sample&) {}).steps;
     i = (i + 1) % r.x.size();
   }
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);

@@ -17,30 +17,6 @@ using namespace simcar;
 
 namespace {
 
-struct Built {
-  track::Geometry geometry;
-  model::Model model;
-  integrate::Course course;
-};
-
-Built build(const io::Scenario& s) {
-  const WheelRailParams wp = io::resolved_wheel_rail(s);
-  track::Geometry g(io::track_spec(s, s.vehicle));
-  const double v = units::mph_to_in_s(s.speed_mph);
-  const track::CarGeometry car = track::CarGeometry::of(s.vehicle, wp, g.spec());
-  model::Model m = model::make_model(s.vehicle, wp, v, car.nominal_semi_clearance);
-  return {g, m, integrate::Course{nullptr, car, 0.0, v}};
-}
-
-model::InputVector inputs_at(const Built& b, double t) {
-  integrate::Course c = b.course;
-  c.track = &b.geometry;
-  const auto a = c.inputs(t).vector();
-  model::InputVector u;
-  for (int i = 0; i < model::kInputs; ++i) u[i] = a[i];
-  return u;
-}
-
 io::Scenario sample(int perturbed_rails = 4) {
   io::Scenario s = io::load_scenario("", {});
   s.track.perturbed_rail_lengths = perturbed_rails;
@@ -55,15 +31,14 @@ struct History {
 };
 
 History simulate(const io::Scenario& s) {
-  Built b = build(s);
-  b.course.track = &b.geometry;
-  const integrate::SteadyState st = integrate::solve_steady(b.model, inputs_at(b, 0.0));
+  const io::Prepared b(s);
+  const integrate::SteadyState st = integrate::solve_steady(b.model, b.start_inputs());
   integrate::Settings set;
   set.method = integrate::integrator_from_string(s.integrator);
   set.dt = s.dt_s;
   History h;
-  const double duration = b.geometry.length() / b.course.speed;
-  integrate::simulate(b.model, b.course, set, duration, st.x, [&](const integrate::Sample& smp) {
+  const double duration = b.geometry.length() / b.speed;
+  integrate::simulate(b.model, b.course(), set, duration, st.x, [&](const integrate::Sample& smp) {
     h.x.push_back(smp.state);
     std::array<double, 8> f{};
     for (int i = 0; i < 4; ++i) {
@@ -87,13 +62,13 @@ TEST_CASE("ideal tangent track: the car stays at rest at its static values", "[v
     const io::RunResult r = io::run_scenario(s, {});
     INFO(method);
     CHECK(r.measures[0].peak < 1e-9);  // body roll, deg
-    CHECK(r.measures[1].peak == Approx(build(s).model.derived.static_wheel_load).epsilon(1e-12));
+    CHECK(r.measures[1].peak == Approx(io::Prepared(s).model.derived.static_wheel_load).epsilon(1e-12));
     CHECK(r.peak_axle1_left_force_lbf == Approx(0.0).margin(1e-6));
   }
 }
 
 TEST_CASE("linearization: F matches the finite-difference Jacobian; x' = F x + D f + G u exactly", "[vehicle]") {
-  const Built b = build(sample());
+  const io::Prepared b(sample());
   const model::Linearization lin = model::linearize(b.model);
   const model::ConnectionSlopes slopes = model::linear_slopes(b.model);
   model::Data d;
@@ -116,7 +91,7 @@ TEST_CASE("linearization: F matches the finite-difference Jacobian; x' = F x + D
     for (int k : {model::body_roll, model::body_yaw, model::truck_a_yaw, model::truck_b_yaw, model::bolster_a_roll,
                   model::bolster_b_roll, model::truck_a_sideframe_yaw, model::truck_b_sideframe_yaw})
       x[2 * k] *= 0.05;
-    const model::InputVector u = inputs_at(b, 3.0 + trial * 0.37);
+    const model::InputVector u = integrate::input_vector(b.course().inputs(3.0 + trial * 0.37));
     model::State xd;
     model::derivative(b.model, x, u, d, xd);
     const model::State rebuilt = lin.F * x + lin.D * model::nonlinear_part(slopes, d) + lin.G * u;
@@ -222,11 +197,10 @@ TEST_CASE("steady curving in a 10 deg curve, mu 0.375, 56.5 in gauge: leading in
   io::Scenario s = sample(0);
   s.track.curve_deg = 10.0;
   s.wheel_rail.friction = 0.375;
-  Built b = build(s);
-  b.course.track = &b.geometry;
-  const integrate::SteadyState st = integrate::solve_steady(b.model, inputs_at(b, 0.0));
+  const io::Prepared b(s);
+  const integrate::SteadyState st = integrate::solve_steady(b.model, b.start_inputs());
   model::Data d;
-  model::evaluate(b.model, st.x, inputs_at(b, 0.0), d);
+  model::evaluate(b.model, st.x, b.start_inputs(), d);
   const double inner = -d.wheelset[0].force_right / d.load_right[0];  // right rail is inner
   const double attack = units::rad_to_deg(d.local[model::axle_yaw_connection(0)]);
   std::printf("10 deg, mu 0.375: leading inner wheel L/V %.3f (report ~0.34), outer %.3f, angle of attack %.2f deg "
@@ -245,9 +219,8 @@ TEST_CASE("steady curving is found from tangent to 20 deg, both frictions, eithe
         s.track.curve_deg = curve;
         s.track.curve_direction = hand == 0 ? "right" : "left";
         s.wheel_rail.friction = mu;
-        Built b = build(s);
-        b.course.track = &b.geometry;
-        const model::InputVector u = inputs_at(b, 0.0);
+        const io::Prepared b(s);
+        const model::InputVector u = b.start_inputs();
         const integrate::SteadyState st = integrate::solve_steady(b.model, u);
         model::Data d;
         model::State xd;

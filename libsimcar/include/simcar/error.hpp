@@ -62,4 +62,14 @@ inline void require_non_negative(const std::string& field, double value, const s
   throw InputError(field, "value " + detail::format_number(value) + u + " must be a finite number >= 0");
 }
 
+/// Checks every field of a parameter struct against the bounds its visit_fields gives;
+/// InputError names the field as prefix + name.
+template <class Params>
+void validate_fields(const std::string& prefix, const Params& p) {
+  Params copy = p;
+  visit_fields(copy, [&](const char* name, double& value, const char* unit, double lo, double hi) {
+    require_in_range(prefix + name, value, lo, hi, unit);
+  });
+}
+
 }  // namespace simcar

@@ -38,13 +38,6 @@ Integrator integrator_from_string(const std::string& name) {
 
 namespace {
 
-InputVector input_vector(const track::Inputs& in) {
-  const auto a = in.vector();
-  InputVector u;
-  for (int i = 0; i < model::kInputs; ++i) u[i] = a[i];
-  return u;
-}
-
 // fails the run, naming where
 [[noreturn]] void fail(const Course& c, double t, const std::string& what) {
   throw NumericalError("at t = " + detail::format_number(t) + " s, distance " +

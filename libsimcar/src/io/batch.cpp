@@ -10,33 +10,37 @@
 
 namespace simcar::io {
 
-std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items, int jobs, const Progress& progress) {
-  const int total = static_cast<int>(items.size());
-  std::vector<BatchResult> results(items.size());
+void parallel_for(int n, int jobs, const std::function<void(int)>& body) {
   if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::min(jobs, std::max(total, 1));
+  jobs = std::min(jobs, std::max(n, 1));
   std::atomic<int> next{0};
-  std::mutex report;
-  int done = 0, failed = 0;
   const auto worker = [&] {
-    for (int i = next++; i < total; i = next++) {
-      BatchResult& r = results[static_cast<std::size_t>(i)];
-      try {
-        r.run = run_scenario(items[static_cast<std::size_t>(i)].scenario, items[static_cast<std::size_t>(i)].options);
-        r.ok = true;
-      } catch (const std::exception& e) {
-        r.error = e.what();
-      }
-      const std::lock_guard<std::mutex> lock(report);
-      ++done;
-      if (!r.ok) ++failed;
-      if (progress) progress(done, total, failed);
-    }
+    for (int i = next++; i < n; i = next++) body(i);
   };
   std::vector<std::thread> pool;
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+}
+
+std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items, int jobs, const Progress& progress) {
+  const int total = static_cast<int>(items.size());
+  std::vector<BatchResult> results(items.size());
+  std::mutex report;
+  int done = 0, failed = 0;
+  parallel_for(total, jobs, [&](int i) {
+    BatchResult& r = results[static_cast<std::size_t>(i)];
+    try {
+      r.run = run_scenario(items[static_cast<std::size_t>(i)].scenario, items[static_cast<std::size_t>(i)].options);
+      r.ok = true;
+    } catch (const std::exception& e) {
+      r.error = e.what();
+    }
+    const std::lock_guard<std::mutex> lock(report);
+    ++done;
+    if (!r.ok) ++failed;
+    if (progress) progress(done, total, failed);
+  });
   return results;
 }
 

@@ -62,17 +62,22 @@ struct Peak {
 
 }  // namespace
 
+Prepared::Prepared(const Scenario& s)
+    : wheel_rail(resolved_wheel_rail(s)),
+      geometry(track_spec(s, s.vehicle)),
+      car(track::CarGeometry::of(s.vehicle, wheel_rail, geometry.spec())),
+      speed(units::mph_to_in_s(s.speed_mph)),
+      model(model::make_model(s.vehicle, wheel_rail, speed, car.nominal_semi_clearance)) {}
+
 RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
   result.scenario = s;
   const VehicleParams& vp = s.vehicle;
-  const WheelRailParams wp = resolved_wheel_rail(s);
-  const track::Geometry geometry(track_spec(s, vp));
-  const double v = units::mph_to_in_s(s.speed_mph);
-  const track::CarGeometry car = track::CarGeometry::of(vp, wp, geometry.spec());
-  const model::Model m = model::make_model(vp, wp, v, car.nominal_semi_clearance);
-  integrate::Course course{&geometry, car, 0.0, v};
+  const Prepared prepared(s);
+  const track::Geometry& geometry = prepared.geometry;
+  const model::Model& m = prepared.model;
+  const integrate::Course course = prepared.course();
   integrate::Settings settings;
   settings.method = integrate::integrator_from_string(s.integrator);
   settings.dt = s.dt_s;
@@ -80,13 +85,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   settings.absolute_tolerance = s.full_absolute_tolerance;
   const double car_length = 2.0 * (vp.half_wheelbase + vp.truck_semi_spacing);
   const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : car_length;
-  const double duration = (geometry.length() + run_out) / v;
+  const double duration = (geometry.length() + run_out) / prepared.speed;
 
   // §5.2.1: start from the steady curving state at the start of the track
-  const auto u0 = course.inputs(0.0).vector();
-  model::InputVector u;
-  for (int i = 0; i < model::kInputs; ++i) u[i] = u0[i];
-  const integrate::SteadyState steady = integrate::solve_steady(m, u);
+  const integrate::SteadyState steady = integrate::solve_steady(m, prepared.start_inputs());
 
   const auto& table = output::channel_table();
   std::unique_ptr<AtomicFile> csv;

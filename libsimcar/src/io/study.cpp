@@ -310,35 +310,18 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
   for (std::size_t i = 0; i < items.size(); ++i)
     if (!loaded[i]) results[i].error = load_errors[i];
 
-  // limits, one thread each up to `jobs`
+  // limit searches, in parallel with each other (each is a sequence of runs)
   std::vector<LimitResult> limits(study.limits.size());
   std::vector<std::string> limit_errors(study.limits.size());
-  {
-    std::size_t next = 0;
-    std::mutex m;
-    const auto worker = [&] {
-      for (;;) {
-        std::size_t i;
-        {
-          const std::lock_guard<std::mutex> lock(m);
-          if (next >= study.limits.size()) return;
-          i = next++;
-        }
-        try {
-          limits[i] = find_limit(study.limits[i], study_dir);
-        } catch (const std::exception& e) {
-          limits[i].search = study.limits[i];
-          limit_errors[i] = e.what();
-        }
-      }
-    };
-    const int n = std::max(1, std::min<int>(jobs <= 0 ? static_cast<int>(std::thread::hardware_concurrency()) : jobs,
-                                            static_cast<int>(study.limits.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-  }
+  parallel_for(static_cast<int>(study.limits.size()), jobs, [&](int k) {
+    const auto i = static_cast<std::size_t>(k);
+    try {
+      limits[i] = find_limit(study.limits[i], study_dir);
+    } catch (const std::exception& e) {
+      limits[i].search = study.limits[i];
+      limit_errors[i] = e.what();
+    }
+  });
 
   // results.csv and results.json
   std::vector<std::string> varied;
@@ -410,17 +393,11 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
 }
 
 std::array<AxleSteady, 4> steady_curving(const Scenario& s) {
-  const WheelRailParams wp = resolved_wheel_rail(s);
-  const track::Geometry g(track_spec(s, s.vehicle));
-  const double v = units::mph_to_in_s(s.speed_mph);
-  const track::CarGeometry car = track::CarGeometry::of(s.vehicle, wp, g.spec());
-  const model::Model m = model::make_model(s.vehicle, wp, v, car.nominal_semi_clearance);
-  const auto a = track::inputs_at(g, car, 0.0, v).vector();
-  model::InputVector u;
-  for (int i = 0; i < model::kInputs; ++i) u[i] = a[static_cast<std::size_t>(i)];
-  const integrate::SteadyState st = integrate::solve_steady(m, u);
+  const Prepared p(s);
+  const model::InputVector u = p.start_inputs();
+  const integrate::SteadyState st = integrate::solve_steady(p.model, u);
   model::Data d;
-  model::evaluate(m, st.x, u, d);
+  model::evaluate(p.model, st.x, u, d);
   std::array<AxleSteady, 4> out{};
   for (int i = 0; i < 4; ++i) {
     const auto& w = d.wheelset[static_cast<std::size_t>(i)];

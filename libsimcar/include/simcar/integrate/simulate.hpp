@@ -46,6 +46,12 @@ struct Settings {
   double absolute_tolerance = 1e-9;  ///< `full` only
 };
 
+/// The 19 track inputs as the model's input vector u_1..u_19.
+inline model::InputVector input_vector(const track::Inputs& in) {
+  const auto a = in.vector();
+  return Eigen::Map<const model::InputVector>(a.data());
+}
+
 /// The run's course: axle 1 is at start + v t along the track at time t.
 struct Course {
   const track::Geometry* track = nullptr;

@@ -23,6 +23,10 @@ struct BatchResult {
   RunResult run;
 };
 
+/// Calls body(i) for i = 0..n-1 on up to `jobs` threads (<= 0: one per hardware thread), each
+/// index once; returns when all are done. body must not throw.
+void parallel_for(int n, int jobs, const std::function<void(int)>& body);
+
 /// Called after each run finishes (from the worker thread, serialised): done, total, failures.
 using Progress = std::function<void(int done, int total, int failed)>;
 

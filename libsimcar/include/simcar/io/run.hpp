@@ -13,6 +13,23 @@
 
 namespace simcar::io {
 
+/// A scenario made ready to integrate: its wheel/rail pair, its track, the car's placement on
+/// it and the model. Not copyable (the course points at the geometry it holds).
+struct Prepared {
+  explicit Prepared(const Scenario& s);
+  Prepared(const Prepared&) = delete;
+  Prepared& operator=(const Prepared&) = delete;
+  WheelRailParams wheel_rail;
+  track::Geometry geometry;
+  track::CarGeometry car;
+  double speed;  ///< in/s
+  model::Model model;
+  /// Axle 1 starts at the start of the track.
+  integrate::Course course() const { return {&geometry, car, 0.0, speed}; }
+  /// The inputs at the start of the track (the steady curve of §5.2.1).
+  model::InputVector start_inputs() const { return integrate::input_vector(course().inputs(0.0)); }
+};
+
 struct RunOptions {
   std::string out_dir;              ///< where to write; empty: write nothing
   double output_interval_s = 0.01;  ///< timeseries.csv row spacing (peaks use every step)

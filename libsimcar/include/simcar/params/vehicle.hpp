@@ -138,10 +138,7 @@ void visit_fields(VehicleParams& p, Visitor&& v) {
 /// Checks every field against the bounds of visit_fields and the relations the elements need
 /// (sidebearer outside the centerplate). Throws InputError naming the field ("vehicle.<name>").
 inline void validate(const VehicleParams& p) {
-  VehicleParams copy = p;
-  visit_fields(copy, [](const char* name, double& value, const char* unit, double lo, double hi) {
-    require_in_range(std::string("vehicle.") + name, value, lo, hi, unit);
-  });
+  validate_fields("vehicle.", p);
   if (!(p.sidebearer_semi_spacing > p.centerplate_radius))
     throw InputError("vehicle.sidebearer_semi_spacing",
                      "value " + detail::format_number(p.sidebearer_semi_spacing) +

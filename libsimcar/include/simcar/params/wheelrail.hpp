@@ -61,10 +61,7 @@ void visit_fields(WheelRailParams& p, Visitor&& v) {
 /// must also keep mu tan(delta) < 1 wherever the negative-angle Nadal value is asked for; that
 /// check lives with that function.
 inline void validate(const WheelRailParams& p) {
-  WheelRailParams copy = p;
-  visit_fields(copy, [](const char* name, double& value, const char* unit, double lo, double hi) {
-    require_in_range(std::string("wheel_rail.") + name, value, lo, hi, unit);
-  });
+  validate_fields("wheel_rail.", p);
 }
 
 }  // namespace simcar
