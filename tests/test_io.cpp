@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "simcar/io/batch.hpp"
@@ -171,4 +172,42 @@ TEST_CASE("a limit search brackets the critical value by bisection", "[io]") {
   const io::LimitResult none = io::find_limit(s);
   CHECK_FALSE(none.critical_value);
   CHECK(none.note.find("not crossed at both ends") != std::string::npos);
+}
+
+TEST_CASE("a study interrupted and resumed gives the same tables as one run straight through", "[io]") {
+  const fs::path base = fs::temp_directory_path() / "simcar_test_resume";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const fs::path study_file = base / "study.json";
+  std::ofstream(study_file) << R"({"name": "resume",
+    "runs": [{"id": "bad", "set": {"integrator": "reduced-lagged", "dt_s": 0.005}}],
+    "grids": [{"id": "g", "set": {"track.perturbed_rail_lengths": 1},
+               "vary": {"track.curve_deg": [3, 8], "track.gauge_max_in": [57.5, 58.0]}}],
+    "limits": [{"id": "l", "set": {"track.curve_deg": 10, "track.perturbed_rail_lengths": 2},
+                "vary": "track.gauge_max_in", "from": 56.5, "to": 59.0,
+                "measure": "wheel_drop_with_rail_deflection", "tol": 0.5}]})";
+  const io::Study st = io::load_study(study_file.string());
+  const auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const fs::path straight = base / "straight", resumed = base / "resumed";
+  CHECK(io::run_study(st, base.string(), straight.string(), 2) == 1);  // the diverging run fails
+  // the interrupted study: two runs finished, one left a partial file, no limit, no tables
+  CHECK(io::run_study(st, base.string(), resumed.string(), 1) == 1);
+  REQUIRE(fs::remove(resumed / "runs" / "g_3_57.5" / "summary.json"));
+  REQUIRE(fs::remove(resumed / "runs" / "g_8_58.0" / "summary.json"));
+  std::ofstream(resumed / "runs" / "g_8_58.0" / "timeseries.csv.tmp") << "time_s,partial";
+  REQUIRE(fs::remove(resumed / "limits" / "l" / "limit.json"));
+  REQUIRE(fs::remove(resumed / "results.csv"));
+  REQUIRE(fs::remove(resumed / "results.json"));
+  const auto before = fs::last_write_time(resumed / "runs" / "g_8_57.5" / "summary.json");
+  CHECK(io::run_study(st, base.string(), resumed.string(), 2, {}, true) == 1);
+  CHECK(fs::last_write_time(resumed / "runs" / "g_8_57.5" / "summary.json") == before);  // not rerun
+  CHECK(fs::exists(resumed / "runs" / "g_3_57.5" / "summary.json"));                    // rerun
+  CHECK(read(resumed / "results.csv") == read(straight / "results.csv"));
+  CHECK(read(resumed / "limits" / "l" / "limit.json") == read(straight / "limits" / "l" / "limit.json"));
+  fs::remove_all(base);
 }

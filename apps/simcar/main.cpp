@@ -6,7 +6,7 @@
 //   simcar check      the component check values of the report (Nadal limits, friction
 //                     moments, derived parameters, Table 5.2-1, element breakpoints)
 //   simcar --version
-//   simcar study STUDY.json --out DIR [--jobs N]
+//   simcar study STUDY.json --out DIR [--jobs N] [--resume]
 //   simcar limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T] [--out DIR]
 //   simcar curve [SCENARIO.json] [--curves ...] [--mu ...] [--gauge ...] [--out DIR]
 // Exit codes: 0 done, 1 unexpected error, 2 bad input (usage, scenario), 3 the run failed
@@ -39,7 +39,7 @@ int usage(std::FILE* to) {
                "      [--dt S] [--set dotted.path=value ...]\n"
                "              run a scenario (default: the report's sample run), write\n"
                "              DIR/timeseries.csv and DIR/summary.json (DIR default: out)\n"
-               "  study STUDY.json --out DIR [--jobs N]\n"
+               "  study STUDY.json --out DIR [--jobs N] [--resume]\n"
                "              run a study (lists, grids, limit searches); DIR/results.csv, results.json\n"
                "  limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T]\n"
                "      [--set path=value ...] [--out DIR]\n"
@@ -165,9 +165,11 @@ double flag_number(int argc, char** argv, int& i, const char* flag) {
 int study(int argc, char** argv) {
   std::string path, out;
   int jobs = 0;
+  bool resume = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out") out = flag_value(argc, argv, i, "--out");
+    if (a == "--resume") resume = true;
+    else if (a == "--out") out = flag_value(argc, argv, i, "--out");
     else if (a == "--jobs") jobs = static_cast<int>(flag_number(argc, argv, i, "--jobs"));
     else if (a.rfind("--", 0) == 0) throw InputError(a, "unknown option (see simcar --help)");
     else if (path.empty()) path = a;
@@ -189,7 +191,7 @@ int study(int argc, char** argv) {
     if (done == total) std::fprintf(stderr, "\n");
   };
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  const int failed = io::run_study(st, dir.empty() ? "." : dir, out, jobs, progress);
+  const int failed = io::run_study(st, dir.empty() ? "." : dir, out, jobs, progress, resume);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("  done in %.1f s, %d failed; wrote %s/results.csv and %s/results.json\n", wall, failed, out.c_str(),
               out.c_str());

@@ -278,8 +278,64 @@ json limit_json(const LimitResult& r) {
 }
 }  // namespace
 
+namespace {
+
+// a finished run's result read back from its summary.json (for --resume); nullopt unless the
+// file is whole and was made by the same scenario
+std::optional<RunResult> finished_run(const fs::path& summary, const Scenario& s) {
+  std::ifstream in(summary);
+  if (!in) return std::nullopt;
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("scenario") || j.at("scenario") != json::parse(to_json_string(s)))
+    return std::nullopt;
+  RunResult r;
+  r.scenario = s;
+  r.measures = output::MeasureTracker().measures();
+  for (auto& m : r.measures) {
+    const json& e = j.at("measures").at(m.name);
+    m.peak = e.at("value");
+    m.peak_at_ft = e.at("at_ft");
+    m.peak_at_s = e.at("at_s");
+    m.peak_axle = e.value("axle", 0);
+    m.crossed = e.at("crossed");
+    m.first_crossed_at_ft = e.at("first_crossed_at_ft").is_null() ? 0.0 : e.at("first_crossed_at_ft").get<double>();
+    m.seen = true;
+  }
+  r.peak_axle1_left_force_lbf = j.at("peaks").at("axle1_left_lateral_force_lbf").at("max");
+  r.wall_time_s = j.at("wall_time_s");
+  r.stats.simulated_time = j.at("simulated_time_s");
+  r.stats.steps = j.at("steps");
+  r.stats.evaluations = j.at("evaluations");
+  const json& d = j.at("derailed");
+  if (!d.is_null()) {
+    r.stats.derailment = {true, d.at("at_s"), units::ft_to_in(d.at("at_ft").get<double>()), d.at("axle"),
+                          d.at("wheel") == "left", d.at("overlap_in")};
+  }
+  return r;
+}
+
+// a finished limit search read back from its limit.json (for --resume)
+std::optional<LimitResult> finished_limit(const fs::path& file, const LimitSearch& s, const json& expected) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_discarded() || j.contains("error")) return std::nullopt;
+  for (const char* k : {"scenario", "set", "vary", "measure", "from", "to", "tol"})
+    if (!j.contains(k) || j.at(k) != expected.at(k)) return std::nullopt;
+  LimitResult r;
+  r.search = s;
+  if (!j.at("critical_value").is_null()) r.critical_value = j.at("critical_value").get<double>();
+  r.bracket_low = j.at("bracket").at(0);
+  r.bracket_high = j.at("bracket").at(1);
+  r.note = j.at("note");
+  for (const json& p : j.at("runs")) r.probes.push_back({p.at("value"), p.at("measure"), p.at("crossed")});
+  return r;
+}
+
+}  // namespace
+
 int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
-              const Progress& progress) {
+              const Progress& progress, bool resume) {
   fs::create_directories(fs::path(out_dir) / "runs");
   std::vector<BatchItem> items;
   std::vector<std::string> load_errors(study.runs.size());
@@ -296,16 +352,23 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
     item.options.out_dir = (fs::path(out_dir) / "runs" / r.id).string();
     items.push_back(item);
   }
-  // the runs that loaded; a scenario that does not load is a failed row, not an abort
+  // the runs that loaded and (with resume) have not finished before; a scenario that does not
+  // load is a failed row, not an abort
+  std::vector<BatchResult> results(items.size());
   std::vector<BatchItem> to_run;
   std::vector<std::size_t> where;
-  for (std::size_t i = 0; i < items.size(); ++i)
-    if (loaded[i]) {
-      to_run.push_back(items[i]);
-      where.push_back(i);
-    }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (!loaded[i]) continue;
+    if (resume)
+      if (auto r = finished_run(fs::path(items[i].options.out_dir) / "summary.json", items[i].scenario)) {
+        results[i].ok = true;
+        results[i].run = *r;
+        continue;
+      }
+    to_run.push_back(items[i]);
+    where.push_back(i);
+  }
   const auto done = run_batch(to_run, jobs, progress);
-  std::vector<BatchResult> results(items.size());
   for (std::size_t k = 0; k < done.size(); ++k) results[where[k]] = done[k];
   for (std::size_t i = 0; i < items.size(); ++i)
     if (!loaded[i]) results[i].error = load_errors[i];
@@ -316,6 +379,15 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
   parallel_for(static_cast<int>(study.limits.size()), jobs, [&](int k) {
     const auto i = static_cast<std::size_t>(k);
     try {
+      if (resume) {
+        LimitResult blank;
+        blank.search = study.limits[i];
+        const fs::path file = fs::path(out_dir) / "limits" / study.limits[i].id / "limit.json";
+        if (auto r = finished_limit(file, study.limits[i], limit_json(blank))) {
+          limits[i] = *r;
+          return;
+        }
+      }
       limits[i] = find_limit(study.limits[i], study_dir);
     } catch (const std::exception& e) {
       limits[i].search = study.limits[i];
@@ -334,7 +406,7 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
   for (const auto& k : varied) csv << ',' << csv_field(k);
   csv << ",peak_axle1_left_lateral_force_lbf";
   for (const auto& m : names.measures()) csv << ',' << m.name << ',' << m.name << "_crossed," << m.name << "_at_ft";
-  csv << ",derailed_at_ft,wall_time_s,error\n";
+  csv << ",derailed_at_ft,error\n";
   json runs = json::array();
   int failed = 0;
   for (std::size_t i = 0; i < study.runs.size(); ++i) {
@@ -358,7 +430,8 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
         jm[m.name] = {{"value", m.peak}, {"crossed", m.crossed}, {"at_ft", m.peak_at_ft}};
       }
       const auto& dr = b.run.stats.derailment;
-      csv << ',' << (dr.occurred ? num(units::in_to_ft(dr.distance)) : "") << ',' << num(b.run.wall_time_s) << ",\n";
+      csv << ',' << (dr.occurred ? num(units::in_to_ft(dr.distance)) : "") << ",\n";
+      jr["wall_time_s"] = b.run.wall_time_s;
       jr["peak_axle1_left_lateral_force_lbf"] = b.run.peak_axle1_left_force_lbf;
       jr["measures"] = jm;
       jr["derailed_at_ft"] = dr.occurred ? json(units::in_to_ft(dr.distance)) : json(nullptr);
@@ -367,7 +440,7 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
     } else {
       csv << ',';
       for (std::size_t k = 0; k < names.measures().size(); ++k) csv << ",,,";
-      csv << ",," << csv_field(b.error) << '\n';
+      csv << ',' << csv_field(b.error) << '\n';
       jr["error"] = b.error;
     }
     runs.push_back(jr);

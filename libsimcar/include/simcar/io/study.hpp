@@ -69,10 +69,14 @@ struct LimitResult {
 /// than `tol`. A derailment counts as crossing. Throws on a failed run.
 LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = ".");
 
-/// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json).
-/// jobs <= 0: all cores. Returns the number of failed runs.
+/// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json,
+/// report.html). jobs <= 0: all cores. Returns the number of failed runs and limit searches.
+/// With `resume`, a run whose runs/<id>/summary.json is whole and was made by the same
+/// scenario, and a limit search whose limit.json matches, are read back instead of rerun (a
+/// run's summary is written last, so its presence means the run finished); the tables come
+/// out identical to an uninterrupted study.
 int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
-              const Progress& progress = {});
+              const Progress& progress = {}, bool resume = false);
 
 /// Steady curving (§5.3) of a scenario's car on its curve, solved as an equilibrium.
 struct AxleSteady {
