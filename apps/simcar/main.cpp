@@ -215,7 +215,7 @@ int limit(int argc, char** argv) {
       const std::string kv = flag_value(argc, argv, i, "--set");
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw InputError("--set", "'" + kv + "' is not of the form dotted.path=value");
-      s.set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      s.set.emplace_back(kv.substr(0, eq), io::json_value_text(kv.substr(eq + 1)));
     } else if (a.rfind("--", 0) == 0) throw InputError(a, "unknown option (see simcar --help)");
     else if (s.scenario_path.empty()) s.scenario_path = a;
     else throw InputError(a, "only one scenario file can be given");
@@ -224,10 +224,10 @@ int limit(int argc, char** argv) {
   if (!have_from || !have_to) throw InputError("--from/--to", "both ends of the range are needed");
   if (!(s.tol > 0.0)) throw InputError("--tol", "must be > 0");
   io::measure_index(s.measure);
-  // a --set value that is not JSON is a string
-  for (auto& [k, v] : s.set) {
-    const io::Scenario probe = io::load_scenario("", {k + "=" + v});
-    (void)probe;
+  {  // every --set path must exist before the first run
+    std::vector<std::string> sets;
+    for (const auto& [k, v] : s.set) sets.push_back(k + "=" + v);
+    (void)io::load_scenario(s.scenario_path, sets);
   }
   const io::LimitResult r = io::find_limit(s, ".");
   std::printf("simcar %s: limit of %s for %s\n", version_string(), s.vary.c_str(), s.measure.c_str());

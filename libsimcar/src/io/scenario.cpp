@@ -144,8 +144,12 @@ void apply_set(json& doc, const std::string& assignment, const Reader& r) {
     node = &(*node)[key];
   }
   if (node->is_object()) throw InputError(path, "is a group of fields; set one of its members");
-  json value = json::parse(text, nullptr, false);
-  if (value.is_discarded()) value = text;  // a bare word is a string
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::exception&) {
+    value = text;  // a bare word is a string
+  }
   (void)r;
   *node = value;
 }
@@ -237,7 +241,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   json user;
   try {
     user = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number out of range (found by fuzzing)
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   }
   return parse_document(user, source, sets);

@@ -103,6 +103,14 @@ std::string num(double v) {
 
 }  // namespace
 
+std::string json_value_text(const std::string& text) {
+  try {
+    return json::parse(text).dump();
+  } catch (const json::exception&) {
+    return json(text).dump();
+  }
+}
+
 int measure_index(const std::string& name) {
   const output::MeasureTracker t;
   for (int i = 0; i < output::kMeasures; ++i)
@@ -119,7 +127,7 @@ Study load_study(const std::string& path) {
   json j;
   try {
     j = json::parse(buf.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(path, std::string("malformed JSON: ") + e.what());
   }
   only_keys(j, {"name", "description", "runs", "grids", "limits"}, path, "study");
@@ -282,7 +290,7 @@ namespace {
 
 // a finished run's result read back from its summary.json (for --resume); nullopt unless the
 // file is whole and was made by the same scenario
-std::optional<RunResult> finished_run(const fs::path& summary, const Scenario& s) {
+std::optional<RunResult> finished_run(const fs::path& summary, const Scenario& s) try {
   std::ifstream in(summary);
   if (!in) return std::nullopt;
   const json j = json::parse(in, nullptr, false);
@@ -312,10 +320,12 @@ std::optional<RunResult> finished_run(const fs::path& summary, const Scenario& s
                           d.at("wheel") == "left", d.at("overlap_in")};
   }
   return r;
+} catch (const json::exception&) {  // a damaged file: run again
+  return std::nullopt;
 }
 
 // a finished limit search read back from its limit.json (for --resume)
-std::optional<LimitResult> finished_limit(const fs::path& file, const LimitSearch& s, const json& expected) {
+std::optional<LimitResult> finished_limit(const fs::path& file, const LimitSearch& s, const json& expected) try {
   std::ifstream in(file);
   if (!in) return std::nullopt;
   const json j = json::parse(in, nullptr, false);
@@ -330,6 +340,8 @@ std::optional<LimitResult> finished_limit(const fs::path& file, const LimitSearc
   r.note = j.at("note");
   for (const json& p : j.at("runs")) r.probes.push_back({p.at("value"), p.at("measure"), p.at("crossed")});
   return r;
+} catch (const json::exception&) {
+  return std::nullopt;
 }
 
 }  // namespace

@@ -48,6 +48,9 @@ struct Study {
 /// Reads a study file; throws InputError naming the file, the path and the problem.
 Study load_study(const std::string& path);
 
+/// `text` as JSON: itself when it parses, else as a JSON string (a bare word on a command line).
+std::string json_value_text(const std::string& text);
+
 /// The measures by name (roll_exceeds_5deg, wheel_lift, rail_climb, wheel_drop_rigid,
 /// wheel_drop_with_rail_deflection); throws InputError for another name.
 int measure_index(const std::string& name);
