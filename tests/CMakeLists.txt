@@ -37,6 +37,11 @@ if(TARGET simcar_cli)
   else()
     message(STATUS "chromium not found: the report page test is not built (bash .ci/test.sh installs it)")
   endif()
+  # a study killed halfway and resumed
+  add_test(NAME study.killed_and_resumed
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_study_kill.sh $<TARGET_FILE:simcar_cli>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/quick-study.json ${CMAKE_CURRENT_BINARY_DIR}/study-kill)
+  set_tests_properties(study.killed_and_resumed PROPERTIES TIMEOUT 600)
   # every example scenario runs
   file(GLOB example_scenarios ${PROJECT_SOURCE_DIR}/examples/scenarios/*.json)
   foreach(scenario ${example_scenarios})
