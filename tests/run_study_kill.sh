@@ -7,11 +7,11 @@ rm -rf "$work" && mkdir -p "$work"
 "$simcar" study "$study" --out "$work/straight" --jobs 2 >/dev/null || true
 "$simcar" study "$study" --out "$work/killed" --jobs 1 >/dev/null 2>&1 &
 pid=$!
-sleep 1.5
+sleep 0.6
 kill -9 "$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
 finished=$(ls "$work"/killed/runs/*/summary.json 2>/dev/null | wc -l)
-echo "killed after 1.5 s with $finished runs finished"
+echo "killed after 0.6 s with $finished runs finished"
 [[ -f "$work/killed/results.csv" ]] && { echo "a killed study must not leave results.csv"; exit 1; }
 "$simcar" study "$study" --out "$work/killed" --jobs 2 --resume >/dev/null || true
 cmp "$work/straight/results.csv" "$work/killed/results.csv"
