@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <vector>
 
@@ -61,7 +62,7 @@ const Matched& matched() {
       }
     }
     for (double dt = 5e-4; dt >= 2.4e-5; dt *= 0.5) {
-      double e = INFINITY;
+      double e = std::numeric_limits<double>::infinity();
       try {
         e = std::fabs(peak(s, "reduced-lagged", dt) / r.reduced_reference - 1.0);
       } catch (const NumericalError&) {

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -27,7 +28,7 @@ io::Scenario sample(int perturbed_rails = 4) {
 struct History {
   std::vector<model::State> x;
   std::vector<std::array<double, 8>> wheel_force;  // axle i left, right
-  double peak_lead_left = -INFINITY;
+  double peak_lead_left = -std::numeric_limits<double>::infinity();
 };
 
 History simulate(const io::Scenario& s) {

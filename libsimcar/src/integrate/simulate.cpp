@@ -5,6 +5,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "simcar/error.hpp"
@@ -196,7 +197,7 @@ class NewtonStepper {
       if (attempt > 0 || !have_jacobian_ || inertia != jacobian_inertia_) form_jacobian(x0, rate0, x, u1, inertia, st);
       State z = x0 + h_ * rate0;  // explicit Euler predictor (truck velocities: the last ones)
       bool ok = false;
-      double previous = INFINITY;
+      double previous = std::numeric_limits<double>::infinity();
       // attempt 0: modified Newton (the last Jacobian); then full Newton, which a piecewise-
       // linear system needs where an element changes segment during the iteration
       for (int it = 0; it < 20; ++it) {

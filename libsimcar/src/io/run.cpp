@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -57,7 +58,7 @@ void append_number(std::string& line, double v) {
 }
 
 struct Peak {
-  double max = -INFINITY, min = INFINITY, max_at_ft = 0, min_at_ft = 0;
+  double max = -std::numeric_limits<double>::infinity(), min = std::numeric_limits<double>::infinity(), max_at_ft = 0, min_at_ft = 0;
 };
 
 }  // namespace

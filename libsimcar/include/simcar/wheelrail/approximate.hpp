@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "simcar/params/vehicle.hpp"
 #include "simcar/params/wheelrail.hpp"
@@ -42,7 +43,7 @@ inline double flange_force_cap_ratio(double mu, double flange_angle_rad) {
 inline double nadal_negative_angle_axle_ratio(double mu, double flange_angle_rad) {
   const double t = std::tan(flange_angle_rad);
   const double den = 1.0 - mu * t;
-  if (den <= 0.0) return INFINITY;
+  if (den <= 0.0) return std::numeric_limits<double>::infinity();
   return (2.0 * mu + (1.0 - mu * mu) * t) / den;
 }
 
