@@ -3,6 +3,18 @@
 /// Everything of the public API in one include.
 
 #include "simcar/error.hpp"
+#include "simcar/integrate/simulate.hpp"
+#include "simcar/integrate/steady.hpp"
+#include "simcar/io/batch.hpp"
+#include "simcar/io/report.hpp"
+#include "simcar/io/run.hpp"
+#include "simcar/io/scenario.hpp"
+#include "simcar/io/study.hpp"
+#include "simcar/model/linear.hpp"
+#include "simcar/model/state.hpp"
+#include "simcar/model/vehicle.hpp"
+#include "simcar/output/channels.hpp"
+#include "simcar/output/measures.hpp"
 #include "simcar/params/vehicle.hpp"
 #include "simcar/params/wheelrail.hpp"
 #include "simcar/suspension/elements.hpp"
