@@ -192,25 +192,21 @@ class NewtonStepper {
   void step(const Course& course, double t, State& x, const InputVector& u1, RunStats& st) {
     const State x0 = x;
     const State rate0 = rate_;
-    // attempt 0: modified Newton with the last Jacobian, from the predictor;
-    // attempt 1: the same, on a Jacobian formed where attempt 0 stopped, from there;
-    // attempt 2: full damped Newton from the predictor (a Jacobian every iteration), which a
-    //            piecewise-linear system needs where elements change segment;
-    // attempt 3: as 2 with the trucks' inertia put back (the singular fallback)
-    State z = x0 + h_ * rate0;  // explicit Euler predictor (truck velocities: the last ones)
-    for (int attempt = 0; attempt < 4; ++attempt) {
-      const bool inertia = attempt == 3, full = attempt >= 2;
-      if (full) z = x0 + h_ * rate0;
-      if (attempt > 0 || !have_jacobian_ || inertia != jacobian_inertia_) form_jacobian(x0, rate0, z, u1, inertia, st);
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      const bool inertia = attempt == 2;
+      if (attempt > 0 || !have_jacobian_ || inertia != jacobian_inertia_) form_jacobian(x0, rate0, x, u1, inertia, st);
+      State z = x0 + h_ * rate0;  // explicit Euler predictor (truck velocities: the last ones)
       bool ok = false;
       double previous = std::numeric_limits<double>::infinity();
+      // attempt 0: modified Newton (the last Jacobian); then full Newton, which a piecewise-
+      // linear system needs where an element changes segment during the iteration
       for (int it = 0; it < 20; ++it) {
-        if (full && it > 0) form_jacobian(x0, rate0, z, u1, inertia, st);
+        if (attempt > 0 && it > 0) form_jacobian(x0, rate0, z, u1, inertia, st);
         const State r = residual(x0, rate0, z, u1, inertia);
         ++st.evaluations;
         State dz = lu_.solve(-r);
         if (!dz.allFinite()) break;
-        if (full) {  // damped: backtrack until the residual falls (segments can make Newton cycle)
+        if (attempt > 0) {  // damped: backtrack until the residual falls (segments can make Newton cycle)
           const double r0 = r.norm();
           for (int b = 0; b < 12 && residual(x0, rate0, z + dz, u1, inertia).norm() > r0; ++b) dz *= 0.5;
           st.evaluations += 1;
@@ -221,17 +217,16 @@ class NewtonStepper {
           ok = true;
           break;
         }
-        if (!full && it > 1 && size > 0.5 * previous) break;  // slow: a fresher Jacobian
+        if (attempt == 0 && it > 2 && size > 0.5 * previous) break;  // slow: refresh the Jacobian
         previous = size;
       }
-      if (ok && z.allFinite()) {
+      if (ok) {
         x = z;
         rate_ = reduced_rates(m_, x, u1, d_);
         ++st.evaluations;
         if (inertia) ++st.fallback_steps;
         return;
       }
-      if (!z.allFinite()) z = x0 + h_ * rate0;
     }
     fail(course, t + h_, "reduced-newton: the step's Newton iteration did not converge");
   }
