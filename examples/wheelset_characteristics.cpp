@@ -21,7 +21,7 @@ namespace {
 using simcar::units::deg_to_rad;
 
 struct Writer {
-  std::ofstream out;
+  std::ofstream& out;
   const simcar::wheelrail::Law& law;
   double cr;
   void row(const char* figure, double curve_deg, double psi_deg, double r_left, double y) {
@@ -33,18 +33,14 @@ struct Writer {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   const std::string dir = argc > 1 ? argv[1] : ".";
   const std::string path = dir + "/wheelset_characteristics.csv";
-  const std::string tmp = path + ".tmp";
   const simcar::VehicleParams vp;
   const simcar::WheelRailParams wp = simcar::WheelRailParams::new_wheels();
   const simcar::wheelrail::Law law = simcar::wheelrail::make_law(vp, wp);
-  Writer w{std::ofstream(tmp), law, wp.semi_clearance(56.5)};
-  if (!w.out) {
-    std::fprintf(stderr, "wheelset_characteristics: cannot write %s\n", tmp.c_str());
-    return 1;
-  }
+  simcar::io::AtomicFile file(path);
+  Writer w{file.stream(), law, wp.semi_clearance(56.5)};
   w.out.precision(6);
   w.out << "figure,curve_deg,psi_deg,load_ratio_left,y_in,p_over_w,m_over_mu_b_w,left_l_over_v,right_l_over_v,"
            "flanging\n";
@@ -71,12 +67,10 @@ int main(int argc, char** argv) {
       if (r == 1)
         for (int i = 0; i <= 200; ++i) w.row("3.4-9", curves[k], 0.0, 1.0, 0.005 * i);
     }
-  w.out.close();
-  if (!w.out || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::fprintf(stderr, "wheelset_characteristics: failed to write %s\n", path.c_str());
-    std::remove(tmp.c_str());
-    return 1;
-  }
+  file.commit();
   std::printf("wrote %s\n", path.c_str());
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "wheelset_characteristics: %s\n", e.what());
+  return 1;
 }

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "simcar/io/files.hpp"
 #include "simcar/io/run.hpp"
 #include "simcar/io/study.hpp"
 #include "simcar/simcar.hpp"
@@ -239,13 +240,8 @@ int limit(int argc, char** argv) {
   else
     std::printf("  no critical value in [%g, %g]: %s\n", s.from, s.to, r.note.c_str());
   if (!out.empty()) {
-    io::Study one;
-    one.name = "limit";
-    one.limits.push_back(s);
-    io::run_study(one, ".", out, 1);
-    std::filesystem::copy_file(std::filesystem::path(out) / "limits" / s.id / "limit.json",
-                               std::filesystem::path(out) / "limit.json",
-                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::create_directories(out);
+    io::write_file_whole((std::filesystem::path(out) / "limit.json").string(), io::limit_json_text(r));
     std::printf("  wrote %s/limit.json\n", out.c_str());
   }
   return 0;
@@ -308,11 +304,7 @@ int curve(int argc, char** argv) {
   if (!out.empty()) {
     std::filesystem::create_directories(out);
     const std::string file = (std::filesystem::path(out) / "curve.csv").string();
-    std::ofstream o(file + ".tmp");
-    o << csv.str();
-    o.close();
-    if (!o) throw InputError(file, "cannot write");
-    std::filesystem::rename(file + ".tmp", file);
+    io::write_file_whole(file, csv.str());
     std::printf("wrote %s\n", file.c_str());
   }
   return 0;

@@ -6,6 +6,7 @@
 #include "simcar/integrate/simulate.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/io/batch.hpp"
+#include "simcar/io/files.hpp"
 #include "simcar/io/report.hpp"
 #include "simcar/io/run.hpp"
 #include "simcar/io/scenario.hpp"

@@ -12,6 +12,7 @@
 
 #include "report_page_js.hpp"  // generated from report_page.js
 #include "simcar/error.hpp"
+#include "simcar/io/files.hpp"
 #include "simcar/version.hpp"
 
 namespace simcar::io {
@@ -342,13 +343,7 @@ void write_report(const std::string& out_dir) {
           "id=\"history-title\"></span></p><div id=\"histories\"></div>\n<h2>The study</h2><div id=\"study-plots\"></div>\n"
        << "<script>window.SIMCAR_DATA=" << payload << ";</script>\n<script>" << kReportPageJs << "</script>\n"
        << "</body></html>\n";
-  const fs::path path = dir / "report.html", tmp = dir / "report.html.tmp";
-  {
-    std::ofstream o(tmp);
-    o << html.str();
-    if (!o) throw InputError(path.string(), "writing the report failed");
-  }
-  fs::rename(tmp, path);
+  write_file_whole((dir / "report.html").string(), html.str());
 }
 
 }  // namespace simcar::io

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "simcar/error.hpp"
+#include "simcar/io/files.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/output/channels.hpp"
 #include "simcar/units.hpp"
@@ -21,34 +22,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-// a file written under a temporary name and renamed into place by commit()
-class AtomicFile {
- public:
-  explicit AtomicFile(const fs::path& path) : path_(path), tmp_(path.string() + ".tmp") {
-    out_.open(tmp_);
-    if (!out_) throw InputError(path.string(), "cannot write the output file");
-  }
-  ~AtomicFile() {
-    if (!committed_) {
-      out_.close();
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
-  std::ofstream& stream() { return out_; }
-  void commit() {
-    out_.close();
-    if (!out_) throw InputError(path_.string(), "writing the output file failed");
-    fs::rename(tmp_, path_);
-    committed_ = true;
-  }
-
- private:
-  fs::path path_, tmp_;
-  std::ofstream out_;
-  bool committed_ = false;
-};
 
 // appends v in the shortest form that reads back to the same double
 void append_number(std::string& line, double v) {
@@ -95,7 +68,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   std::unique_ptr<AtomicFile> csv;
   if (!options.out_dir.empty()) {
     fs::create_directories(options.out_dir);
-    csv = std::make_unique<AtomicFile>(fs::path(options.out_dir) / "timeseries.csv");
+    csv = std::make_unique<AtomicFile>((fs::path(options.out_dir) / "timeseries.csv").string());
     auto& o = csv->stream();
     o << "time_s,distance_ft";
     for (const auto& c : table) o << ',' << c.name;
@@ -175,7 +148,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   summary["peaks"] = jp;
   result.summary_json = summary.dump(2);
   if (csv) {
-    AtomicFile sj(fs::path(options.out_dir) / "summary.json");
+    AtomicFile sj((fs::path(options.out_dir) / "summary.json").string());
     sj.stream() << result.summary_json << '\n';
     csv->commit();
     sj.commit();

@@ -16,6 +16,7 @@
 
 #include "simcar/error.hpp"
 #include "simcar/integrate/steady.hpp"
+#include "simcar/io/files.hpp"
 #include "simcar/io/report.hpp"
 #include "simcar/units.hpp"
 
@@ -74,18 +75,6 @@ Scenario scenario_of(const std::string& dir, const std::string& path,
   for (const auto& [k, v] : set) assignments.push_back(k + "=" + v);
   const std::string resolved = path.empty() ? "" : (fs::path(dir) / path).string();
   return load_scenario(resolved, assignments);
-}
-
-// writes text to path whole (temporary name, then rename)
-void write_whole(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream o(tmp);
-    if (!o) throw InputError(path.string(), "cannot write the output file");
-    o << content;
-    if (!o) throw InputError(path.string(), "writing the output file failed");
-  }
-  fs::rename(tmp, path);
 }
 
 std::string csv_field(const std::string& s) {
@@ -346,6 +335,8 @@ std::optional<LimitResult> finished_limit(const fs::path& file, const LimitSearc
 
 }  // namespace
 
+std::string limit_json_text(const LimitResult& r) { return limit_json(r).dump(2) + "\n"; }
+
 int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
               const Progress& progress, bool resume) {
   fs::create_directories(fs::path(out_dir) / "runs");
@@ -466,11 +457,11 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
       ++failed;
     }
     fs::create_directories(fs::path(out_dir) / "limits" / limits[i].search.id);
-    write_whole(fs::path(out_dir) / "limits" / limits[i].search.id / "limit.json", l.dump(2) + "\n");
+    write_file_whole((fs::path(out_dir) / "limits" / limits[i].search.id / "limit.json").string(), l.dump(2) + "\n");
     jl.push_back(l);
   }
-  write_whole(fs::path(out_dir) / "results.csv", csv.str());
-  write_whole(fs::path(out_dir) / "results.json",
+  write_file_whole((fs::path(out_dir) / "results.csv").string(), csv.str());
+  write_file_whole((fs::path(out_dir) / "results.json").string(),
               json{{"study", study.name}, {"description", study.description}, {"runs", runs}, {"limits", jl}}.dump(2) +
                   "\n");
   write_report(out_dir);

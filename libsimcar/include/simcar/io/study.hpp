@@ -72,6 +72,9 @@ struct LimitResult {
 /// than `tol`. A derailment counts as crossing. Throws on a failed run.
 LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = ".");
 
+/// A limit search's result as the JSON of limit.json (critical_value, bracket, every run).
+std::string limit_json_text(const LimitResult& r);
+
 /// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json,
 /// report.html). jobs <= 0: all cores. Returns the number of failed runs and limit searches.
 /// With `resume`, a run whose runs/<id>/summary.json is whole and was made by the same
