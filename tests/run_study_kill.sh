@@ -10,7 +10,8 @@ pid=$!
 sleep 0.6
 kill -9 "$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
-finished=$(ls "$work"/killed/runs/*/summary.json 2>/dev/null | wc -l)
+# (no run may have finished yet on a slow build: count without failing the pipeline)
+finished=$( (find "$work/killed/runs" -name summary.json 2>/dev/null || true) | wc -l)
 echo "killed after 0.6 s with $finished runs finished"
 [[ -f "$work/killed/results.csv" ]] && { echo "a killed study must not leave results.csv"; exit 1; }
 "$simcar" study "$study" --out "$work/killed" --jobs 2 --resume >/dev/null || true
