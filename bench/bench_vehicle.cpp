@@ -16,27 +16,27 @@
 #include <vector>
 
 #include "simcar/integrate/steady.hpp"
-#include "simcar/io/batch.hpp"
+#include "simcar/run/batch.hpp"
 
 namespace {
 
 using namespace simcar;
 
-io::Scenario sample(double speed_mph = 15.0) {
-  io::Scenario s = io::load_scenario("", {});
+simcar::Scenario sample(double speed_mph = 15.0) {
+  simcar::Scenario s = simcar::load_scenario("", {});
   s.speed_mph = speed_mph;
   s.track.balance_speed_mph = speed_mph;
   return s;
 }
 
-double peak(io::Scenario s, const std::string& integrator, double dt, double rtol = 1e-7) {
+double peak(simcar::Scenario s, const std::string& integrator, double dt, double rtol = 1e-7) {
   s.integrator = integrator;
   s.dt_s = dt;
   if (integrator == "full") {
     s.full_relative_tolerance = rtol;
     s.full_absolute_tolerance = rtol * 1e-2;
   }
-  return io::run_scenario(s, {}).peak_axle1_left_force_lbf;
+  return simcar::run_scenario(s, {}).peak_axle1_left_force_lbf;
 }
 
 struct Matched {
@@ -50,7 +50,7 @@ struct Matched {
 const Matched& matched() {
   static const Matched m = [] {
     Matched r;
-    const io::Scenario s = sample();
+    const simcar::Scenario s = sample();
     r.reduced_reference = peak(s, "reduced-newton", 1e-4);
     r.full_reference = peak(s, "full", 1e-3, 1e-10);
     for (double dt : {2e-2, 1e-2, 5e-3, 4e-3, 3e-3, 2.5e-3, 2e-3, 1.5e-3, 1e-3, 7.5e-4, 5e-4}) {
@@ -95,7 +95,7 @@ const Matched& matched() {
   return m;
 }
 
-io::Scenario at_matched(io::Scenario s, const std::string& integrator) {
+simcar::Scenario at_matched(simcar::Scenario s, const std::string& integrator) {
   const Matched& m = matched();
   s.integrator = integrator;
   if (integrator == "reduced-newton") s.dt_s = m.newton_dt;
@@ -118,7 +118,7 @@ struct Recorded {
 const Recorded& recorded() {
   static const Recorded r = [] {
     Recorded rec;
-    const io::Prepared p(sample());
+    const simcar::Prepared p(sample());
     integrate::Settings set;
     set.dt = 1e-3;  // states recorded every 20 steps: 20 ms apart
     long k = 0;
@@ -135,7 +135,7 @@ const Recorded& recorded() {
 }
 
 void BM_ModelEvaluate(benchmark::State& state) {
-  const io::Prepared p(sample());
+  const simcar::Prepared p(sample());
   const Recorded& r = recorded();
   model::Data d;
   std::size_t i = 0;
@@ -150,8 +150,8 @@ BENCHMARK(BM_ModelEvaluate);
 
 // one step: a window of 20 steps of the integrator from a recorded state, per iteration
 void BM_IntegratorStep(benchmark::State& state, const char* integrator) {
-  const io::Scenario s = at_matched(sample(), integrator);
-  const io::Prepared p(s);
+  const simcar::Scenario s = at_matched(sample(), integrator);
+  const simcar::Prepared p(s);
   const Recorded& r = recorded();
   integrate::Settings set;
   set.method = integrate::integrator_from_string(integrator);
@@ -176,11 +176,11 @@ BENCHMARK_CAPTURE(BM_IntegratorStep, full, "full")->Unit(benchmark::kMicrosecond
 
 // --- whole runs ------------------------------------------------------------------------------
 
-void whole_run(benchmark::State& state, const io::Scenario& s) {
+void whole_run(benchmark::State& state, const simcar::Scenario& s) {
   double simulated = 0;
   double peak_force = 0;
   for (auto _ : state) {
-    const io::RunResult r = io::run_scenario(s, {});
+    const simcar::RunResult r = simcar::run_scenario(s, {});
     simulated += r.stats.simulated_time;
     peak_force = r.peak_axle1_left_force_lbf;
   }
@@ -200,7 +200,7 @@ BENCHMARK_CAPTURE(BM_SampleRunMatched, reduced_lagged, "reduced-lagged")->Unit(b
 // mu 0.5) in a 3 deg curve balanced at each speed (the 5 deg curve would need 12 in of
 // superelevation at 60 mph), with the 15 mph matched settings
 void BM_Speed(benchmark::State& state, const char* integrator) {
-  io::Scenario s = sample(static_cast<double>(state.range(0)));
+  simcar::Scenario s = sample(static_cast<double>(state.range(0)));
   s.track.curve_deg = 3.0;
   whole_run(state, at_matched(s, integrator));
 }
@@ -225,18 +225,18 @@ BENCHMARK_CAPTURE(BM_Speed, full, "full")
 
 // a batch of report-like runs (outer-rail cusps, Table 5.2-2 style) on 1 and 2 threads
 void BM_BatchThroughput(benchmark::State& state) {
-  std::vector<io::BatchItem> items;
+  std::vector<simcar::BatchItem> items;
   for (double curve : {3.0, 5.0, 8.0, 10.0, 15.0})
     for (double gauge_max : {57.5, 58.0})
       for (double mu : {0.375, 0.5}) {
-        io::Scenario s = at_matched(sample(), "reduced-newton");
+        simcar::Scenario s = at_matched(sample(), "reduced-newton");
         s.track.curve_deg = curve;
         s.track.gauge_max_in = gauge_max;
         s.wheel_rail.friction = mu;
         items.push_back({s, {}});
       }
   long runs = 0;
-  for (auto _ : state) runs += static_cast<long>(io::run_batch(items, static_cast<int>(state.range(0))).size());
+  for (auto _ : state) runs += static_cast<long>(simcar::run_batch(items, static_cast<int>(state.range(0))).size());
   state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BatchThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();

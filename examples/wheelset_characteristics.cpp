@@ -14,6 +14,7 @@
 #include <fstream>
 #include <string>
 
+#include "simcar/io/files.hpp"
 #include "simcar/simcar.hpp"
 
 namespace {

@@ -4,10 +4,6 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp" @ONLY)
-# the report page's script, embedded as a string (io/report.cpp)
-file(READ src/io/report_page.js REPORT_PAGE_JS)
-configure_file(src/io/report_page_js.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/report_page_js.hpp" @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/io/report_page.js)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
@@ -26,12 +22,11 @@ add_library(simcar
   src/output/criteria.cpp
   src/params/vehicle_file.cpp
   src/io/files.cpp
-  src/io/scenario.cpp
-  src/io/run.cpp
-  src/io/batch.cpp
-  src/io/study.cpp
-  src/io/report.cpp
-  src/io/expected.cpp
+  src/scenario/scenario.cpp
+  src/run/run.cpp
+  src/run/batch.cpp
+  src/run/study.cpp
+  src/run/expected.cpp
   src/io/json.cpp
   src/contact/profile.cpp
   src/contact/hertz.cpp

@@ -7,16 +7,16 @@
 #include <sstream>
 #include <string>
 
-#include "simcar/io/batch.hpp"
-#include "simcar/io/run.hpp"
-#include "simcar/io/study.hpp"
+#include "simcar/run/batch.hpp"
+#include "simcar/run/run.hpp"
+#include "simcar/run/study.hpp"
 #include "simcar/output/criteria.hpp"
 
 using namespace simcar;
 namespace fs = std::filesystem;
 
 TEST_CASE("the default scenario is the report's sample run", "[io]") {
-  const io::Scenario s = io::load_scenario("", {});
+  const simcar::Scenario s = simcar::load_scenario("", {});
   CHECK(s.track.curve_deg == 5.0);
   CHECK(s.track.curve_direction == "right");
   CHECK(s.track.gauge_min_in == 56.5);
@@ -25,7 +25,7 @@ TEST_CASE("the default scenario is the report's sample run", "[io]") {
   CHECK(*s.track.balance_speed_mph == 15.0);
   CHECK(s.wheel_rail.friction == 0.5);
   CHECK(s.wheel_rail_profile == "new");
-  const track::TrackSpec ts = io::track_spec(s, s.vehicle);
+  const track::TrackSpec ts = simcar::track_spec(s, s.vehicle);
   REQUIRE(ts.segments.size() == 2);
   CHECK(ts.segments[0].length == Approx(2 * 468.0));  // two rail lengths of steady curve
   CHECK(ts.segments[1].cusp_left == Approx(1.5));     // outward cusps on the high (left) rail
@@ -33,8 +33,8 @@ TEST_CASE("the default scenario is the report's sample run", "[io]") {
 }
 
 TEST_CASE("a set option overrides any field by its dotted path", "[io]") {
-  const io::Scenario s =
-      io::load_scenario("", {"speed_mph=20", "wheel_rail.mu=0.375", "track.curve_direction=left", "track.curve_deg=10",
+  const simcar::Scenario s =
+      simcar::load_scenario("", {"speed_mph=20", "wheel_rail.mu=0.375", "track.curve_direction=left", "track.curve_deg=10",
                              "track.superelevation_in=2.0", "vehicle.body_mass=600", "integrator=full"});
   CHECK(s.speed_mph == 20.0);
   CHECK(s.wheel_rail.friction == 0.375);
@@ -42,38 +42,38 @@ TEST_CASE("a set option overrides any field by its dotted path", "[io]") {
   CHECK(*s.track.superelevation_in == 2.0);
   CHECK(s.vehicle.body_mass == 600.0);
   CHECK(s.integrator == "full");
-  CHECK(io::track_spec(s, s.vehicle).segments[1].cusp_right == Approx(1.5));  // the outer rail of a left curve
-  CHECK(io::track_spec(s, s.vehicle).superelevation == 2.0);
+  CHECK(simcar::track_spec(s, s.vehicle).segments[1].cusp_right == Approx(1.5));  // the outer rail of a left curve
+  CHECK(simcar::track_spec(s, s.vehicle).superelevation == 2.0);
 }
 
 TEST_CASE("bad scenarios are rejected with the path, the value and what is allowed", "[io]") {
-  CHECK_THROWS_WITH(io::load_scenario("", {"track.curvature=3"}),
+  CHECK_THROWS_WITH(simcar::load_scenario("", {"track.curvature=3"}),
                     Catch::Contains("track.curvature") && Catch::Contains("unknown scenario path"));
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"track": {"curve_degs": 5}})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"track": {"curve_degs": 5}})", "t.json", {}),
                     Catch::Contains("track.curve_degs") && Catch::Contains("unknown key") && Catch::Contains("t.json"));
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"speed_mph": "fast"})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"speed_mph": "fast"})", "t.json", {}),
                     Catch::Contains("speed_mph") && Catch::Contains("expected a number"));
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"speed_mph": -3})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"speed_mph": -3})", "t.json", {}),
                     Catch::Contains("speed_mph") && Catch::Contains("-3") && Catch::Contains("allowed range"));
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"wheel_rail": {"mu": 2}})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"wheel_rail": {"mu": 2}})", "t.json", {}),
                     Catch::Contains("wheel_rail.mu") && Catch::Contains("[0.001, 1.5]"));
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"track": {"gauge_min_in": 57, "gauge_max_in": 56.5}})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"track": {"gauge_min_in": 57, "gauge_max_in": 56.5}})", "t.json", {}),
                     Catch::Contains("track.gauge_max_in") && Catch::Contains("[57, 60]"));
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"track": {"curve_direction": "up"}})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"track": {"curve_direction": "up"}})", "t.json", {}),
                     Catch::Contains("'up' is not one of right, left"));
-  CHECK_THROWS_WITH(io::parse_scenario("{ not json", "t.json", {}), Catch::Contains("malformed JSON"));
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"integrator": "euler"})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario("{ not json", "t.json", {}), Catch::Contains("malformed JSON"));
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"integrator": "euler"})", "t.json", {}),
                     Catch::Contains("integrator") && Catch::Contains("reduced-newton"));
-  CHECK_THROWS_AS(io::load_scenario("/nonexistent/s.json", {}), InputError);
+  CHECK_THROWS_AS(simcar::load_scenario("/nonexistent/s.json", {}), InputError);
 }
 
 TEST_CASE("a run writes timeseries.csv and summary.json whole, or nothing", "[io]") {
   const fs::path dir = fs::temp_directory_path() / "simcar_test_io_run";
   fs::remove_all(dir);
-  io::Scenario s = io::load_scenario("", {"track.perturbed_rail_lengths=1"});
-  io::RunOptions opt;
+  simcar::Scenario s = simcar::load_scenario("", {"track.perturbed_rail_lengths=1"});
+  simcar::RunOptions opt;
   opt.out_dir = dir.string();
-  const io::RunResult r = io::run_scenario(s, opt);
+  const simcar::RunResult r = simcar::run_scenario(s, opt);
   REQUIRE(fs::exists(dir / "timeseries.csv"));
   REQUIRE(fs::exists(dir / "summary.json"));
   CHECK_FALSE(fs::exists(dir / "timeseries.csv.tmp"));
@@ -93,9 +93,9 @@ TEST_CASE("a run writes timeseries.csv and summary.json whole, or nothing", "[io
   // a diverging run (SIMCAR's lagged scheme at too long a step) fails and leaves nothing
   const fs::path bad = fs::temp_directory_path() / "simcar_test_io_diverge";
   fs::remove_all(bad);
-  io::Scenario d = io::load_scenario("", {"integrator=reduced-lagged", "dt_s=0.005"});
+  simcar::Scenario d = simcar::load_scenario("", {"integrator=reduced-lagged", "dt_s=0.005"});
   opt.out_dir = bad.string();
-  CHECK_THROWS_AS(io::run_scenario(d, opt), NumericalError);
+  CHECK_THROWS_AS(simcar::run_scenario(d, opt), NumericalError);
   CHECK_FALSE(fs::exists(bad / "timeseries.csv"));
   CHECK_FALSE(fs::exists(bad / "timeseries.csv.tmp"));
   CHECK_FALSE(fs::exists(bad / "summary.json"));
@@ -104,17 +104,17 @@ TEST_CASE("a run writes timeseries.csv and summary.json whole, or nothing", "[io
 }
 
 TEST_CASE("a batch gives the same results on 1 and 2 threads, in input order", "[io]") {
-  std::vector<io::BatchItem> items;
+  std::vector<simcar::BatchItem> items;
   for (double curve : {3.0, 8.0, 12.0})
     items.push_back(
-        {io::load_scenario("", {"track.perturbed_rail_lengths=2", "track.curve_deg=" + std::to_string(curve)}), {}});
-  items.push_back({io::load_scenario("", {"integrator=reduced-lagged", "dt_s=0.005"}), {}});  // diverges
+        {simcar::load_scenario("", {"track.perturbed_rail_lengths=2", "track.curve_deg=" + std::to_string(curve)}), {}});
+  items.push_back({simcar::load_scenario("", {"integrator=reduced-lagged", "dt_s=0.005"}), {}});  // diverges
   int calls = 0;
-  const auto one = io::run_batch(items, 1, [&](int done, int total, int) {
+  const auto one = simcar::run_batch(items, 1, [&](int done, int total, int) {
     ++calls;
     CHECK(done <= total);
   });
-  const auto two = io::run_batch(items, 2);
+  const auto two = simcar::run_batch(items, 2);
   CHECK(calls == 4);
   REQUIRE(one.size() == 4);
   REQUIRE(two.size() == 4);
@@ -137,32 +137,32 @@ TEST_CASE("study files: grids expand, bad entries are named", "[io]") {
     std::ofstream(dir / name) << text;
     return (dir / name).string();
   };
-  const auto ok = io::load_study(write("ok.json", R"({"runs": [{"id": "a", "set": {"speed_mph": 14}}],
+  const auto ok = simcar::load_study(write("ok.json", R"({"runs": [{"id": "a", "set": {"speed_mph": 14}}],
     "grids": [{"id": "g", "vary": {"track.curve_deg": [3, 5], "wheel_rail.mu": [0.375, 0.5, 0.6]}}]})"));
   REQUIRE(ok.runs.size() == 7);
   CHECK(ok.runs[0].id == "a");
   CHECK(ok.runs[1].id == "g_3_0.375");
   CHECK(ok.runs[6].id == "g_5_0.6");
-  CHECK_THROWS_WITH(io::load_study(write("k.json", R"({"runz": []})")),
+  CHECK_THROWS_WITH(simcar::load_study(write("k.json", R"({"runz": []})")),
                     Catch::Contains("study.runz") && Catch::Contains("unknown key"));
-  CHECK_THROWS_WITH(io::load_study(write("d.json", R"({"runs": [{"id": "a"}, {"id": "a"}]})")),
+  CHECK_THROWS_WITH(simcar::load_study(write("d.json", R"({"runs": [{"id": "a"}, {"id": "a"}]})")),
                     Catch::Contains("used twice"));
-  CHECK_THROWS_WITH(io::load_study(write(
+  CHECK_THROWS_WITH(simcar::load_study(write(
                         "m.json", R"({"limits": [{"vary": "speed_mph", "from": 1, "to": 2, "measure": "wobble"}]})")),
                     Catch::Contains("limits[0].measure") && Catch::Contains("wobble"));
-  CHECK_THROWS_WITH(io::load_study(write("e.json", R"({})")), Catch::Contains("no runs, grids, limits or sweeps"));
+  CHECK_THROWS_WITH(simcar::load_study(write("e.json", R"({})")), Catch::Contains("no runs, grids, limits or sweeps"));
   fs::remove_all(dir);
 }
 
 TEST_CASE("a limit search brackets the critical value by bisection", "[io]") {
-  io::LimitSearch s;
+  simcar::LimitSearch s;
   s.vary = "track.gauge_max_in";
   s.from = 56.5;
   s.to = 59.0;
   s.tol = 0.1;
   s.measure = "wheel_drop_with_rail_deflection";
   s.set = {{"track.curve_deg", "10"}, {"track.perturbed_rail_lengths", "3"}};
-  const io::LimitResult r = io::find_limit(s);
+  const simcar::LimitResult r = simcar::find_limit(s);
   REQUIRE(r.critical_value);
   CHECK(r.bracket_high - r.bracket_low <= 0.1);
   CHECK(*r.critical_value > 56.5);
@@ -173,7 +173,7 @@ TEST_CASE("a limit search brackets the critical value by bisection", "[io]") {
   for (const auto& p : r.probes) CHECK(p.crossed == (p.value >= r.bracket_high));
   // a range with no crossing says so
   s.to = 56.6;
-  const io::LimitResult none = io::find_limit(s);
+  const simcar::LimitResult none = simcar::find_limit(s);
   CHECK_FALSE(none.critical_value);
   CHECK(none.note.find("not crossed at both ends") != std::string::npos);
 }
@@ -190,7 +190,7 @@ TEST_CASE("a study interrupted and resumed gives the same tables as one run stra
     "limits": [{"id": "l", "set": {"track.curve_deg": 10, "track.perturbed_rail_lengths": 2},
                 "vary": "track.gauge_max_in", "from": 56.5, "to": 59.0,
                 "measure": "wheel_drop_with_rail_deflection", "tol": 0.5}]})";
-  const io::Study st = io::load_study(study_file.string());
+  const simcar::Study st = simcar::load_study(study_file.string());
   const auto read = [](const fs::path& p) {
     std::ifstream in(p);
     std::stringstream s;
@@ -198,9 +198,9 @@ TEST_CASE("a study interrupted and resumed gives the same tables as one run stra
     return s.str();
   };
   const fs::path straight = base / "straight", resumed = base / "resumed";
-  CHECK(io::run_study(st, base.string(), straight.string(), 2) == 1);  // the diverging run fails
+  CHECK(simcar::run_study(st, base.string(), straight.string(), 2) == 1);  // the diverging run fails
   // the interrupted study: two runs finished, one left a partial file, no limit, no tables
-  CHECK(io::run_study(st, base.string(), resumed.string(), 1) == 1);
+  CHECK(simcar::run_study(st, base.string(), resumed.string(), 1) == 1);
   REQUIRE(fs::remove(resumed / "runs" / "g_3_57.5" / "summary.json"));
   REQUIRE(fs::remove(resumed / "runs" / "g_8_58.0" / "summary.json"));
   std::ofstream(resumed / "runs" / "g_8_58.0" / "timeseries.csv.tmp") << "time_s,partial";
@@ -208,7 +208,7 @@ TEST_CASE("a study interrupted and resumed gives the same tables as one run stra
   REQUIRE(fs::remove(resumed / "results.csv"));
   REQUIRE(fs::remove(resumed / "results.json"));
   const auto before = fs::last_write_time(resumed / "runs" / "g_8_57.5" / "summary.json");
-  CHECK(io::run_study(st, base.string(), resumed.string(), 2, {}, true) == 1);
+  CHECK(simcar::run_study(st, base.string(), resumed.string(), 2, {}, true) == 1);
   CHECK(fs::last_write_time(resumed / "runs" / "g_8_57.5" / "summary.json") == before);  // not rerun
   CHECK(fs::exists(resumed / "runs" / "g_3_57.5" / "summary.json"));                     // rerun
   CHECK(read(resumed / "results.csv") == read(straight / "results.csv"));
@@ -219,9 +219,9 @@ TEST_CASE("a study interrupted and resumed gives the same tables as one run stra
 TEST_CASE("summary.json carries today's criteria, each measure's direction and marginal flag", "[io]") {
   const fs::path dir = fs::temp_directory_path() / "simcar_test_io_criteria";
   fs::remove_all(dir);
-  io::RunOptions opt;
+  simcar::RunOptions opt;
   opt.out_dir = dir.string();
-  io::run_scenario(io::load_scenario("", {"track.perturbed_rail_lengths=2"}), opt);
+  simcar::run_scenario(simcar::load_scenario("", {"track.perturbed_rail_lengths=2"}), opt);
   std::ifstream in(dir / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   for (const auto& c : output::criteria_table()) {
@@ -242,21 +242,21 @@ TEST_CASE("a scenario names a vehicle file relative to itself", "[io]") {
   fs::create_directories(dir);
   std::ofstream(dir / "s.json") << R"({"vehicle": ")" << SIMCAR_SOURCE_DIR
                                 << R"(/examples/vehicles/hopper-100t-empty.json"})";
-  const io::Scenario s = io::load_scenario((dir / "s.json").string(), {});
+  const simcar::Scenario s = simcar::load_scenario((dir / "s.json").string(), {});
   CHECK(s.vehicle.body_mass < 200.0);  // the empty car (112.76 lb s^2/in)
   std::ofstream(dir / "bad.json") << R"({"vehicle": "no-such-car.json"})";
-  CHECK_THROWS_AS(io::load_scenario((dir / "bad.json").string(), {}), InputError);
+  CHECK_THROWS_AS(simcar::load_scenario((dir / "bad.json").string(), {}), InputError);
 }
 
 TEST_CASE("a sweep runs its range up and then down, each run from the state the last one ended in", "[io]") {
-  io::Sweep sw;
+  simcar::Sweep sw;
   sw.id = "s";
   sw.vary = "speed_mph";
   sw.values = {14, 15, 16};
   sw.set = {{"track.curve_deg", "0"},           {"track.superelevation_in", "0"}, {"track.balance_speed_mph", "null"},
             {"track.gauge_max_in", "56.5"},     {"track.crosslevel_cusp_in", "1.0"},
             {"track.perturbed_rail_lengths", "3"}};
-  const io::SweepResult r = io::run_sweep(sw);
+  const simcar::SweepResult r = simcar::run_sweep(sw);
   REQUIRE(r.points.size() == 5);  // 14, 15, 16 rising, then 15, 14 falling
   const double expected[5] = {14, 15, 16, 15, 14};
   for (int k = 0; k < 5; ++k) {
@@ -270,25 +270,25 @@ TEST_CASE("a sweep runs its range up and then down, each run from the state the 
   // differ (here by more than round-off)
   CHECK(r.points[1].measures[0].peak != r.points[3].measures[0].peak);
   // a run continued from another state is not the run from rest
-  io::Scenario fresh = io::load_scenario("", {"speed_mph=15", "track.curve_deg=0", "track.superelevation_in=0",
+  simcar::Scenario fresh = simcar::load_scenario("", {"speed_mph=15", "track.curve_deg=0", "track.superelevation_in=0",
                                               "track.balance_speed_mph=null", "track.gauge_max_in=56.5",
                                               "track.crosslevel_cusp_in=1.0", "track.perturbed_rail_lengths=3",
                                               "run_out_ft=0"});
-  CHECK(io::run_scenario(fresh, {}).measures[0].peak != r.points[1].measures[0].peak);
+  CHECK(simcar::run_scenario(fresh, {}).measures[0].peak != r.points[1].measures[0].peak);
   // a sweep needs 3 perturbed rail lengths
   sw.set.back() = {"track.perturbed_rail_lengths", "2"};
-  CHECK_THROWS_WITH(io::run_sweep(sw), Catch::Contains("at least 3 perturbed rail lengths"));
+  CHECK_THROWS_WITH(simcar::run_sweep(sw), Catch::Contains("at least 3 perturbed rail lengths"));
 }
 
 TEST_CASE("long runs: rows every so many feet, a choice of channels, the projected size", "[io]") {
   const fs::path dir = fs::temp_directory_path() / "simcar_test_io_rows";
   fs::remove_all(dir);
-  const io::Scenario s = io::load_scenario("", {"track.perturbed_rail_lengths=2"});
-  io::RunOptions opt;
+  const simcar::Scenario s = simcar::load_scenario("", {"track.perturbed_rail_lengths=2"});
+  simcar::RunOptions opt;
   opt.out_dir = dir.string();
   opt.output_interval_ft = 10.0;
-  opt.channels = io::channels_from_names("body_roll_deg,axle1_left_lateral_force_lbf");
-  io::run_scenario(s, opt);
+  opt.channels = simcar::channels_from_names("body_roll_deg,axle1_left_lateral_force_lbf");
+  simcar::run_scenario(s, opt);
   std::ifstream csv(dir / "timeseries.csv");
   std::string header, line;
   std::getline(csv, header);
@@ -307,16 +307,16 @@ TEST_CASE("long runs: rows every so many feet, a choice of channels, the project
   }
   // 4 rail lengths plus the car's length: 202.3 ft, a row every 10 ft from 0
   CHECK(rows == 21);
-  CHECK(io::projected_output_bytes(s, opt) == Approx(202.3 / 10.0 * 4 * 11.0).epsilon(0.01));
-  CHECK(io::channels_from_names("all").empty());
-  CHECK_THROWS_WITH(io::channels_from_names("body_roll_deg,nope"), Catch::Contains("'nope' is not a channel name"));
+  CHECK(simcar::projected_output_bytes(s, opt) == Approx(202.3 / 10.0 * 4 * 11.0).epsilon(0.01));
+  CHECK(simcar::channels_from_names("all").empty());
+  CHECK_THROWS_WITH(simcar::channels_from_names("body_roll_deg,nope"), Catch::Contains("'nope' is not a channel name"));
 }
 
 TEST_CASE("a --set value that is not UTF-8 is an input error naming the option", "[io]") {
-  CHECK_THROWS_WITH(io::load_scenario("", {std::string("name=\xff\xfe")}),
+  CHECK_THROWS_WITH(simcar::load_scenario("", {std::string("name=\xff\xfe")}),
                     Catch::Contains("--set name") && Catch::Contains("UTF-8"));
   // a derailment-free default run still reports its steps and evaluations in the summary
-  const io::RunResult r = io::run_scenario(io::load_scenario("", {"track.perturbed_rail_lengths=1"}), {});
+  const simcar::RunResult r = simcar::run_scenario(simcar::load_scenario("", {"track.perturbed_rail_lengths=1"}), {});
   CHECK(r.stats.steps > 0);
   CHECK(r.stats.evaluations > r.stats.steps);
 }

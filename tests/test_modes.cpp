@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "simcar/core/units.hpp"
-#include "simcar/io/run.hpp"
+#include "simcar/run/run.hpp"
 #include "simcar/model/modes.hpp"
 
 using namespace simcar;
@@ -22,8 +22,8 @@ TEST_CASE("modes: body pitch on the spring groups, friction slipping, is the han
           "[modes]") {
   // App. B.2 pitch: I_YC theta'' = -(K_Z + K_Z) L_T^2 theta (App. C.3 F(8,7)); with the snubbers
   // slipping (zero slope) nothing damps it: f = sqrt(2 K_Z L_T^2 / I_YC) / 2 pi = 2.806 Hz
-  io::Scenario s = io::load_scenario("", {"track.curve_deg=0"});
-  const io::Prepared p(s);
+  simcar::Scenario s = simcar::load_scenario("", {"track.curve_deg=0"});
+  const simcar::Prepared p(s);
   const VehicleParams& vp = s.vehicle;
   const double expected = std::sqrt(2.0 * vp.vertical_stiffness * vp.truck_semi_spacing * vp.truck_semi_spacing /
                                     vp.body_pitch_inertia) /
@@ -54,9 +54,9 @@ TEST_CASE("modes: the lower sway/roll mode against the two-degree-of-freedom han
   // diag(M_C, I_XC): the lower root. The car's trucks follow the rails through the creep
   // forces, not rigidly, so the full model comes out a little higher: within 3 %.
   for (const char* reading : {"cg", "centerplate"}) {
-    io::Scenario s = io::load_scenario("", {"track.curve_deg=0", "speed_mph=18",
+    simcar::Scenario s = simcar::load_scenario("", {"track.curve_deg=0", "speed_mph=18",
                                             std::string("readings.body_roll_inertia=") + reading});
-    const io::Prepared p(s);
+    const simcar::Prepared p(s);
     const VehicleParams& vp = p.model.vehicle;  // with the reading applied
     const double ky = 2.0 * vp.lateral_stiffness, h = vp.cg_height_above_centerplate;
     const double k11 = ky, k12 = ky * h,

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "simcar/io/run.hpp"
+#include "simcar/run/run.hpp"
 #include "simcar/output/channels.hpp"
 #include "simcar/output/measures.hpp"
 
@@ -17,7 +17,7 @@ namespace {
 
 // a constructed sample: the model of the sample run, a workspace filled by hand
 struct Fixture {
-  io::Prepared prep{io::load_scenario("", {})};
+  simcar::Prepared prep{simcar::load_scenario("", {})};
   model::State x = model::State::Zero();
   model::Data d;
   track::Inputs in = prep.course().inputs(0.0);

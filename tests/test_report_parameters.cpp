@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "simcar/io/run.hpp"
+#include "simcar/run/run.hpp"
 #include "simcar/model/linear.hpp"
 #include "simcar/params/vehicle.hpp"
 #include "simcar/params/wheelrail.hpp"
@@ -110,8 +110,8 @@ struct Listing {
 }  // namespace
 
 TEST_CASE("App. C.3: the linear model's F against the listing, entry by entry", "[linear][report-table]") {
-  io::Scenario s = io::load_scenario("", {"track.curve_deg=0", "speed_mph=15"});
-  const io::Prepared prep(s);
+  simcar::Scenario s = simcar::load_scenario("", {"track.curve_deg=0", "speed_mph=15"});
+  const simcar::Prepared prep(s);
   const model::Model& m = prep.model;
   const model::Linearization lin = model::linearize(m);
   const Listing F{lin};
@@ -256,7 +256,7 @@ TEST_CASE("App. B.2.6: the wheel loads from equalization and the truck's roll ba
   // carries F_yA = K_Y 0.1 in = 2,040 lb (inside the gib clearance), the spring groups nothing.
   // H_SG F_yA - H_SG F_GA + W_SG F_zRA - W_SG F_zLA = 2B F_zAL - 2B F_zAR gives the difference
   // of the truck's left and right wheel loads, H_SG F_yA / 2B, with the sum unchanged.
-  const io::Prepared prep(io::load_scenario("", {"track.curve_deg=0"}));
+  const simcar::Prepared prep(simcar::load_scenario("", {"track.curve_deg=0"}));
   const model::Model& m = prep.model;
   model::State x = model::State::Zero();
   x[2 * model::body_lateral] = 0.1;

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "simcar/io/batch.hpp"
-#include "simcar/io/run.hpp"
-#include "simcar/io/study.hpp"
+#include "simcar/run/batch.hpp"
+#include "simcar/run/run.hpp"
+#include "simcar/run/study.hpp"
 
 using namespace simcar;
 
@@ -29,10 +29,10 @@ struct Verdict {
   std::string error;
 };
 
-Verdict verdict_of(const io::Scenario& s) {
+Verdict verdict_of(const simcar::Scenario& s) {
   Verdict v;
   try {
-    const io::RunResult r = io::run_scenario(s, {});
+    const simcar::RunResult r = simcar::run_scenario(s, {});
     v.derailed = r.stats.derailment.occurred;
     v.derailed_at_ft = r.stats.derailment.distance / 12.0;
     for (int k = 0; k < output::kMeasures; ++k) {
@@ -61,18 +61,18 @@ TEST_CASE("report runs: every verdict and derailment place is the same at the de
           "[report][convergence]") {
   // SIMCAR_FULL_CONVERGENCE=1 also runs a quarter of the step (docs/testing.md)
   const bool quarter = std::getenv("SIMCAR_FULL_CONVERGENCE") != nullptr;
-  const io::Study study = io::load_study(kStudy);
+  const simcar::Study study = simcar::load_study(kStudy);
   const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
   std::vector<double> factors{1.0, 0.5};
   if (quarter) factors.push_back(0.25);
   const int n = static_cast<int>(study.runs.size());
   std::vector<std::vector<Verdict>> verdicts(factors.size(), std::vector<Verdict>(study.runs.size()));
-  io::parallel_for(n * static_cast<int>(factors.size()), 0, [&](int job) {
+  simcar::parallel_for(n * static_cast<int>(factors.size()), 0, [&](int job) {
     const auto f = static_cast<std::size_t>(job / n), i = static_cast<std::size_t>(job % n);
     std::vector<std::string> set;
     for (const auto& [k, v] : study.runs[i].set) set.push_back(k + "=" + v);
     const std::string path = study.runs[i].scenario_path.empty() ? "" : dir + "/" + study.runs[i].scenario_path;
-    io::Scenario s = io::load_scenario(path, set);
+    simcar::Scenario s = simcar::load_scenario(path, set);
     s.dt_s *= factors[f];
     verdicts[f][i] = verdict_of(s);
   });

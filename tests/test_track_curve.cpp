@@ -7,8 +7,8 @@
 
 #include "simcar/integrate/simulate.hpp"
 #include "simcar/integrate/steady.hpp"
-#include "simcar/io/run.hpp"
-#include "simcar/io/study.hpp"
+#include "simcar/run/run.hpp"
+#include "simcar/run/study.hpp"
 #include "simcar/model/vehicle.hpp"
 #include "simcar/track/inputs.hpp"
 
@@ -258,9 +258,9 @@ TEST_CASE("a left-hand curve is the exact mirror of a right-hand one, joints sta
 TEST_CASE("a scenario on a geometry file: the report's sample run as a file gives the analytic run's peaks",
           "[track][curve][file]") {
   const std::string file = std::string(SIMCAR_SOURCE_DIR) + "/examples/investigation/sample-run.csv";
-  const io::RunResult analytic = io::run_scenario(io::load_scenario("", {}), {});
-  const io::RunResult measured = io::run_scenario(
-      io::parse_scenario(R"({"name": "f", "description": "f", "track": {"geometry_file": ")" + file + R"("}})", "t", {}),
+  const simcar::RunResult analytic = simcar::run_scenario(simcar::load_scenario("", {}), {});
+  const simcar::RunResult measured = simcar::run_scenario(
+      simcar::parse_scenario(R"({"name": "f", "description": "f", "track": {"geometry_file": ")" + file + R"("}})", "t", {}),
       {});
   // within 1 %: the file samples the joint shape every 0.25 ft and interpolates it (C1 Hermite)
   CHECK(measured.peak_axle1_left_force_lbf == Approx(analytic.peak_axle1_left_force_lbf).epsilon(0.01));
@@ -269,7 +269,7 @@ TEST_CASE("a scenario on a geometry file: the report's sample run as a file give
     CHECK(measured.measures[k].peak == Approx(analytic.measures[k].peak).epsilon(0.02).margin(0.01));
   }
   // a file and an analytic layout together: an error naming both fields
-  CHECK_THROWS_WITH(io::parse_scenario(R"({"track": {"geometry_file": "x.csv", "curve_deg": 3}})", "t.json", {}),
+  CHECK_THROWS_WITH(simcar::parse_scenario(R"({"track": {"geometry_file": "x.csv", "curve_deg": 3}})", "t.json", {}),
                     Catch::Contains("track.geometry_file") && Catch::Contains("track.curve_deg"));
 }
 
@@ -277,10 +277,10 @@ TEST_CASE("a long spiral at low speed: the car curves quasi-statically, as in a 
           "curvature and cant",
           "[track][curve][spiral]") {
   // 0 to 5 deg over 2,000 ft from 200 ft on, balanced at 15 mph (the cant ramps with it), 12 mph
-  io::Scenario s = io::load_scenario("", {"speed_mph=12", "track.gauge_max_in=56.5", "track.lead_in_rail_lengths=0",
+  simcar::Scenario s = simcar::load_scenario("", {"speed_mph=12", "track.gauge_max_in=56.5", "track.lead_in_rail_lengths=0",
                                           "track.perturbed_rail_lengths=60", "track.curve_start_ft=200",
                                           "track.spiral_in_ft=2000"});
-  const io::Prepared p(s);
+  const simcar::Prepared p(s);
   integrate::Settings set;
   set.dt = s.dt_s;
   integrate::SteadyState st = integrate::solve_steady(p.model, p.start_inputs());
@@ -300,11 +300,11 @@ TEST_CASE("a long spiral at low speed: the car curves quasi-statically, as in a 
   const double at_truck = 2.5 + 5.0 / 2000.0 * units::in_to_ft(p.model.vehicle.truck_semi_spacing);
   const double cant =
       track::balance_superelevation(5.0, units::mph_to_in_s(15.0), 58.0, s.vehicle.gravity) * at_truck / 5.0;
-  io::Scenario c = io::load_scenario("", {"speed_mph=12", "track.gauge_max_in=56.5",
+  simcar::Scenario c = simcar::load_scenario("", {"speed_mph=12", "track.gauge_max_in=56.5",
                                           "track.curve_deg=" + std::to_string(at_truck),
                                           "track.superelevation_in=" + std::to_string(cant),
                                           "track.perturbed_rail_lengths=0"});
-  const auto steady = io::steady_curving(c);
+  const auto steady = simcar::steady_curving(c);
   INFO("spiral: " << force << " lb, " << attack << " rad; constant curve: " << steady[0].force_left << " lb, "
                   << units::deg_to_rad(steady[0].angle_of_attack_deg) << " rad");
   CHECK(force == Approx(steady[0].force_left).epsilon(0.03));

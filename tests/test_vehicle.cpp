@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "simcar/integrate/steady.hpp"
-#include "simcar/io/run.hpp"
+#include "simcar/run/run.hpp"
 #include "simcar/model/linear.hpp"
 #include "simcar/output/channels.hpp"
 
@@ -18,8 +18,8 @@ using namespace simcar;
 
 namespace {
 
-io::Scenario sample(int perturbed_rails = 4) {
-  io::Scenario s = io::load_scenario("", {});
+simcar::Scenario sample(int perturbed_rails = 4) {
+  simcar::Scenario s = simcar::load_scenario("", {});
   s.track.perturbed_rail_lengths = perturbed_rails;
   return s;
 }
@@ -31,8 +31,8 @@ struct History {
   double peak_lead_left = -std::numeric_limits<double>::infinity();
 };
 
-History simulate(const io::Scenario& s) {
-  const io::Prepared b(s);
+History simulate(const simcar::Scenario& s) {
+  const simcar::Prepared b(s);
   const integrate::SteadyState st = integrate::solve_steady(b.model, b.start_inputs());
   integrate::Settings set;
   set.method = integrate::integrator_from_string(s.integrator);
@@ -70,20 +70,20 @@ double largest_mirror_difference(const History& a, const History& b) {
 
 TEST_CASE("ideal tangent track: the car stays at rest at its static values", "[vehicle]") {
   for (const char* method : {"reduced-newton", "full", "reduced-lagged"}) {
-    io::Scenario s = sample(2);
+    simcar::Scenario s = sample(2);
     s.track.curve_deg = 0.0;
     s.track.gauge_max_in = s.track.gauge_min_in;
     s.integrator = method;
-    const io::RunResult r = io::run_scenario(s, {});
+    const simcar::RunResult r = simcar::run_scenario(s, {});
     INFO(method);
     CHECK(r.measures[0].peak < 1e-9);  // body roll, deg
-    CHECK(r.measures[1].peak == Approx(io::Prepared(s).model.derived.static_wheel_load).epsilon(1e-12));
+    CHECK(r.measures[1].peak == Approx(simcar::Prepared(s).model.derived.static_wheel_load).epsilon(1e-12));
     CHECK(r.peak_axle1_left_force_lbf == Approx(0.0).margin(1e-6));
   }
 }
 
 TEST_CASE("linearization: F matches the finite-difference Jacobian; x' = F x + D f + G u exactly", "[vehicle]") {
-  const io::Prepared b(sample());
+  const simcar::Prepared b(sample());
   const model::Linearization lin = model::linearize(b.model);
   const model::ConnectionSlopes slopes = model::linear_slopes(b.model);
   model::Data d;
@@ -122,10 +122,10 @@ TEST_CASE("mirror: a left-hand curve with mirrored cusps gives the mirrored resp
   // round-off (the flange strikes amplify the difference).
   for (const auto& [method, tolerance] :
        {std::pair<const char*, double>{"reduced-lagged", 1e-10}, {"reduced-newton", 1e-5}, {"full", 1e-4}}) {
-    io::Scenario right = sample(3);
+    simcar::Scenario right = sample(3);
     right.track.joints = "symmetric";  // the cusped rail's joints at the same stations either way
     right.integrator = method;
-    io::Scenario left = right;
+    simcar::Scenario left = right;
     left.track.curve_direction = "left";
     const History a = simulate(right), b = simulate(left);
     REQUIRE(a.x.size() == b.x.size());
@@ -146,7 +146,7 @@ TEST_CASE("mirror: a left-hand curve with mirrored cusps gives the mirrored resp
 }
 
 TEST_CASE("reduced-newton converges in the step: peak lead-axle force within 0.5 % when dt halves", "[vehicle]") {
-  io::Scenario s = sample(6);
+  simcar::Scenario s = sample(6);
   s.dt_s = 0.001;
   const double coarse = simulate(s).peak_lead_left;
   s.dt_s = 0.0005;
@@ -158,24 +158,24 @@ TEST_CASE("reduced-newton converges in the step: peak lead-axle force within 0.5
 
 TEST_CASE("full and reduced-newton agree in steady curving and on crosslevel roll", "[vehicle]") {
   // steady curving: identical equilibria (masses play no part)
-  io::Scenario s = sample(0);
+  simcar::Scenario s = sample(0);
   s.track.curve_deg = 10.0;
   s.wheel_rail.friction = 0.375;
   s.track.gauge_max_in = s.track.gauge_min_in;
   s.integrator = "full";
-  const double full_steady = io::run_scenario(s, {}).peak_axle1_left_force_lbf;
+  const double full_steady = simcar::run_scenario(s, {}).peak_axle1_left_force_lbf;
   s.integrator = "reduced-newton";
-  const double reduced_steady = io::run_scenario(s, {}).peak_axle1_left_force_lbf;
+  const double reduced_steady = simcar::run_scenario(s, {}).peak_axle1_left_force_lbf;
   CHECK(full_steady == Approx(reduced_steady).epsilon(1e-4));
   // rock and roll on tangent: staggered 5/8 in low joints, tight gauge, 15 mph (no flange strikes)
-  io::Scenario r = sample(6);
+  simcar::Scenario r = sample(6);
   r.track.curve_deg = 0.0;
   r.track.gauge_max_in = r.track.gauge_min_in;
   r.track.crosslevel_cusp_in = 0.625;
   r.integrator = "full";
-  const auto full = io::run_scenario(r, {});
+  const auto full = simcar::run_scenario(r, {});
   r.integrator = "reduced-newton";
-  const auto reduced = io::run_scenario(r, {});
+  const auto reduced = simcar::run_scenario(r, {});
   std::printf("crosslevel 5/8 in, 15 mph: peak roll full %.4f deg, reduced-newton %.4f deg\n", full.measures[0].peak,
               reduced.measures[0].peak);
   CHECK(reduced.measures[0].peak == Approx(full.measures[0].peak).epsilon(0.03));
@@ -185,13 +185,13 @@ TEST_CASE("sample run: the three integrators side by side", "[vehicle]") {
   // Reported, not asserted equal: at each flange strike after a cusped joint the full model's
   // truck inertia (2 M_S + 2 M_W = 21.4 lb s^2/in) drives the flange force to its cap, which
   // the massless trucks of state reduction cannot do (docs/vehicle.md).
-  io::Scenario s = sample(6);
+  simcar::Scenario s = sample(6);
   std::printf("sample run (6 perturbed rails), peak lead outer wheel lateral force:\n");
   double reduced = 0, full = 0;
   for (const char* method : {"reduced-newton", "full", "reduced-lagged"}) {
     s.integrator = method;
     try {
-      const auto r = io::run_scenario(s, {});
+      const auto r = simcar::run_scenario(s, {});
       std::printf("  %-15s %8.0f lb  (%.3f s wall)\n", method, r.peak_axle1_left_force_lbf, r.wall_time_s);
       if (s.integrator == "full") full = r.peak_axle1_left_force_lbf;
       if (s.integrator == "reduced-newton") reduced = r.peak_axle1_left_force_lbf;
@@ -203,10 +203,10 @@ TEST_CASE("sample run: the three integrators side by side", "[vehicle]") {
 }
 
 TEST_CASE("steady curving in a 10 deg curve, mu 0.375, 56.5 in gauge: leading inner wheel L/V near 0.34", "[vehicle]") {
-  io::Scenario s = sample(0);
+  simcar::Scenario s = sample(0);
   s.track.curve_deg = 10.0;
   s.wheel_rail.friction = 0.375;
-  const io::Prepared b(s);
+  const simcar::Prepared b(s);
   const integrate::SteadyState st = integrate::solve_steady(b.model, b.start_inputs());
   model::Data d;
   model::evaluate(b.model, st.x, b.start_inputs(), d);
@@ -225,11 +225,11 @@ TEST_CASE("steady curving is found from tangent to 20 deg, both frictions, eithe
     for (double curve : {0.0, 1.0, 2.0, 3.0, 5.0, 8.0, 10.0, 12.0, 15.0, 20.0}) {
       std::array<double, 2> outer{};  // leading outer wheel force, right- and left-hand
       for (int hand = 0; hand < 2; ++hand) {
-        io::Scenario s = sample(0);
+        simcar::Scenario s = sample(0);
         s.track.curve_deg = curve;
         s.track.curve_direction = hand == 0 ? "right" : "left";
         s.wheel_rail.friction = mu;
-        const io::Prepared b(s);
+        const simcar::Prepared b(s);
         const model::InputVector u = b.start_inputs();
         const integrate::SteadyState st = integrate::solve_steady(b.model, u);
         model::Data d;
@@ -248,12 +248,12 @@ TEST_CASE("steady curving is found from tangent to 20 deg, both frictions, eithe
 TEST_CASE("mirror: a left-hand spiral with the default staggered joints mirrors the right-hand one", "[vehicle]") {
   // joints staggered from the outer rail (docs/track.md): with spirals, cusps on the outer rail
   // and low joints, the two hands are exact mirrors; reduced-lagged shows it to round-off
-  io::Scenario right = sample(4);
+  simcar::Scenario right = sample(4);
   right.integrator = "reduced-lagged";
   right.track.crosslevel_cusp_in = 0.5;
   right.track.curve_start_ft = 20.0;
   right.track.spiral_in_ft = 150.0;
-  io::Scenario left = right;
+  simcar::Scenario left = right;
   left.track.curve_direction = "left";
   const History a = simulate(right), b = simulate(left);
   REQUIRE(a.x.size() == b.x.size());

@@ -26,14 +26,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "simcar/io/expected.hpp"
-#include "simcar/contact/geometry.hpp"
-#include "simcar/contact/profile.hpp"
+#include "report.hpp"
 #include "simcar/io/files.hpp"
-#include "simcar/track/part213.hpp"
-#include "simcar/model/modes.hpp"
-#include "simcar/io/run.hpp"
-#include "simcar/io/study.hpp"
 #include "simcar/simcar.hpp"
 
 namespace {
@@ -160,8 +154,8 @@ int run(int argc, char** argv) {
     else
       throw InputError(a, "only one scenario file can be given");
   }
-  const io::Scenario s = io::load_scenario(path, sets);
-  io::RunOptions opt;
+  const simcar::Scenario s = simcar::load_scenario(path, sets);
+  simcar::RunOptions opt;
   opt.out_dir = out;
   if (!interval.empty()) {  // "0.05s" or "10ft" (a bare number: seconds)
     const bool ft = interval.size() > 2 && interval.compare(interval.size() - 2, 2, "ft") == 0;
@@ -174,8 +168,8 @@ int run(int argc, char** argv) {
                        "'" + interval.substr(0, 40) + "' is not a positive number of s or ft (e.g. 0.05s, 10ft)");
     (ft ? opt.output_interval_ft : opt.output_interval_s) = v;
   }
-  if (!channels.empty()) opt.channels = io::channels_from_names(channels);
-  const double projected = io::projected_output_bytes(s, opt);
+  if (!channels.empty()) opt.channels = simcar::channels_from_names(channels);
+  const double projected = simcar::projected_output_bytes(s, opt);
   if (projected > 1e9)
     std::fprintf(stderr,
                  "simcar: warning: timeseries.csv will be about %.1f GB; --output-interval (e.g. 1ft) or --channels "
@@ -183,7 +177,7 @@ int run(int argc, char** argv) {
                  projected / 1e9);
   std::printf("simcar %s: %s\n  %s\n", version_string(), s.name.c_str(), s.description.c_str());
   std::printf("  integrator %s, dt %g s\n", s.integrator.c_str(), s.dt_s);
-  const io::RunResult r = io::run_scenario(s, opt);
+  const simcar::RunResult r = simcar::run_scenario(s, opt);
   std::printf("  simulated %.2f s in %.3f s wall (%ld steps, %ld evaluations)\n", r.stats.simulated_time, r.wall_time_s,
               r.stats.steps, r.stats.evaluations);
   std::printf("  peak lead outer (axle 1 left) wheel lateral force: %.0f lbf\n", r.peak_axle1_left_force_lbf);
@@ -247,7 +241,7 @@ int study(int argc, char** argv) {
   if (path.empty()) throw InputError("STUDY.json", "simcar study needs a study file");
   if (out.empty()) throw InputError("--out", "simcar study needs --out DIR");
   if (jobs < 0 || jobs > 1024) throw InputError("--jobs", "must be between 1 and 1024");
-  const io::Study st = io::load_study(path);
+  const simcar::Study st = simcar::load_study(path);
   const bool tty = isatty(2) != 0;
   const auto start = std::chrono::steady_clock::now();
   std::printf("simcar %s: study %s: %zu runs, %zu limit searches\n", version_string(), st.name.c_str(), st.runs.size(),
@@ -260,7 +254,9 @@ int study(int argc, char** argv) {
     if (done == total) std::fprintf(stderr, "\n");
   };
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  const int failed = io::run_study(st, dir.empty() ? "." : dir, out, jobs, progress, resume);
+  const int failed = simcar::run_study(st, dir.empty() ? "." : dir, out, jobs, progress, resume);
+  // the page is the command's (apps/simcar/report.cpp); the library writes the results
+  simcar::write_report(out, st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("  done in %.1f s, %d failed; wrote %s/results.csv and %s/results.json\n", wall, failed, out.c_str(),
               out.c_str());
@@ -268,7 +264,7 @@ int study(int argc, char** argv) {
 }
 
 int limit(int argc, char** argv) {
-  io::LimitSearch s;
+  simcar::LimitSearch s;
   s.id = "limit";
   std::string out;
   bool have_from = false, have_to = false;
@@ -290,7 +286,7 @@ int limit(int argc, char** argv) {
       const std::string kv = flag_value(argc, argv, i, "--set");
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw InputError("--set", "'" + kv + "' is not of the form dotted.path=value");
-      s.set.emplace_back(kv.substr(0, eq), io::json_value_text(kv.substr(eq + 1)));
+      s.set.emplace_back(kv.substr(0, eq), simcar::json_value_text(kv.substr(eq + 1)));
     } else if (a.rfind("--", 0) == 0)
       throw InputError(a, "unknown option (see simcar --help)");
     else if (s.scenario_path.empty())
@@ -301,13 +297,13 @@ int limit(int argc, char** argv) {
   if (s.vary.empty()) throw InputError("--vary", "needed: the dotted path of the field to vary");
   if (!have_from || !have_to) throw InputError("--from/--to", "both ends of the range are needed");
   if (!(s.tol > 0.0)) throw InputError("--tol", "must be > 0");
-  io::measure_index(s.measure);
+  simcar::measure_index(s.measure);
   {  // every --set path must exist before the first run
     std::vector<std::string> sets;
     for (const auto& [k, v] : s.set) sets.push_back(k + "=" + v);
-    (void)io::load_scenario(s.scenario_path, sets);
+    (void)simcar::load_scenario(s.scenario_path, sets);
   }
-  const io::LimitResult r = io::find_limit(s, ".");
+  const simcar::LimitResult r = simcar::find_limit(s, ".");
   std::printf("simcar %s: limit of %s for %s\n", version_string(), s.vary.c_str(), s.measure.c_str());
   for (const auto& p : r.probes)
     std::printf("  %s = %-10g %s = %-10.4g %s\n", s.vary.c_str(), p.value, s.measure.c_str(), p.measure,
@@ -318,7 +314,7 @@ int limit(int argc, char** argv) {
     std::printf("  no critical value in [%g, %g]: %s\n", s.from, s.to, r.note.c_str());
   if (!out.empty()) {
     std::filesystem::create_directories(out);
-    io::write_file_whole((std::filesystem::path(out) / "limit.json").string(), io::limit_json_text(r));
+    io::write_file_whole((std::filesystem::path(out) / "limit.json").string(), simcar::limit_json_text(r));
     std::printf("  wrote %s/limit.json\n", out.c_str());
   }
   return 0;
@@ -373,8 +369,8 @@ int curve(int argc, char** argv) {
         set.push_back("track.gauge_min_in=" + number_text(g));
         set.push_back("track.gauge_max_in=" + number_text(g));
         set.push_back("track.perturbed_rail_lengths=0");
-        const io::Scenario s = io::load_scenario(path, set);
-        const auto axles = io::steady_curving(s);
+        const simcar::Scenario s = simcar::load_scenario(path, set);
+        const auto axles = simcar::steady_curving(s);
         for (int i = 0; i < 4; ++i) {
           const auto& a = axles[static_cast<std::size_t>(i)];
           const double lv_out = a.force_left / a.load_left, lv_in = -a.force_right / a.load_right;
@@ -425,7 +421,7 @@ int modes(int argc, char** argv) {
     else if (path.empty()) path = a;
     else throw InputError(a, "only one scenario file can be given");
   }
-  const io::Scenario base = io::load_scenario(path, sets);
+  const simcar::Scenario base = simcar::load_scenario(path, sets);
   if (from < 0) from = to = base.speed_mph;
   if (rail_ft < 0) rail_ft = base.track.rail_length_ft;
   std::printf("simcar %s: modes of the linear model (small-motion slopes; friction slipping: snubbers and\n"
@@ -435,8 +431,8 @@ int modes(int argc, char** argv) {
   for (double v = from; v <= to + 1e-9; v += step) {
     std::vector<std::string> set = sets;
     set.push_back("speed_mph=" + number_text(v));
-    const io::Scenario s = io::load_scenario(path, set);
-    const io::Prepared p(s);
+    const simcar::Scenario s = simcar::load_scenario(path, set);
+    const simcar::Prepared p(s);
     nlohmann::json entry = {{"speed_mph", v}};
     for (bool slipping : {false, true}) {
       model::ModalOptions o;
@@ -472,7 +468,7 @@ int modes(int argc, char** argv) {
   if (!out.empty()) {
     std::filesystem::create_directories(out);
     const nlohmann::json doc = {{"simcar_version", version_string()},
-                                {"scenario", nlohmann::json::parse(io::to_json_string(base))},
+                                {"scenario", nlohmann::json::parse(simcar::to_json_string(base))},
                                 {"rail_length_ft", rail_ft},
                                 {"speeds", speeds}};
     io::write_file_whole((std::filesystem::path(out) / "modes.json").string(), doc.dump(2) + "\n");
@@ -481,10 +477,10 @@ int modes(int argc, char** argv) {
   return 0;
 }
 
-// simcar verdicts DIR EXPECTED: the stated results against a study's output (io/expected.hpp)
+// simcar verdicts DIR EXPECTED: the stated results against a study's output (run/expected.hpp)
 int verdicts(int argc, char** argv) {
   if (argc != 4) throw InputError("verdicts", "usage: simcar verdicts STUDY_OUT_DIR EXPECTED.json");
-  const auto rows = io::compare_stated_results(argv[2], argv[3]);
+  const auto rows = simcar::compare_stated_results(argv[2], argv[3]);
   int agree = 0, differ = 0, changed = 0;
   std::printf("simcar %s: stated results of %s against %s\n", version_string(), argv[3], argv[2]);
   for (const auto& r : rows) {
@@ -518,8 +514,8 @@ int track_check(int argc, char** argv) {
     else if (path.empty()) path = a;
     else throw InputError(a, "only one scenario file can be given");
   }
-  const io::Scenario s = io::load_scenario(path, sets);
-  const io::Prepared p(s);
+  const simcar::Scenario s = simcar::load_scenario(path, sets);
+  const simcar::Prepared p(s);
   const track::CheckResult r = track::check(p.geometry, fra_class);
   std::printf("simcar %s: track of %s against 49 CFR 213, class %d\n%s", version_string(), s.name.c_str(), fra_class,
               track::to_table(r).c_str());
@@ -585,7 +581,7 @@ int main(int argc, char** argv) {
     if (cmd == "track-check") return track_check(argc, argv);
     if (cmd == "contact-table") return contact_table(argc, argv);
     if (cmd == "defaults") {
-      std::printf("%s\n", io::to_json_string(io::load_scenario("", {})).c_str());
+      std::printf("%s\n", simcar::to_json_string(simcar::load_scenario("", {})).c_str());
       return 0;
     }
     if (cmd == "--version") {

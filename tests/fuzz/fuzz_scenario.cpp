@@ -5,13 +5,13 @@
 #include <cstdint>
 #include <string>
 
-#include "simcar/io/run.hpp"
+#include "simcar/run/run.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const simcar::io::Scenario s = simcar::io::parse_scenario(text, "fuzz", {});
-    const simcar::io::Prepared p(s);  // track, car and model: validation at the door
+    const simcar::Scenario s = simcar::parse_scenario(text, "fuzz", {});
+    const simcar::Prepared p(s);  // track, car and model: validation at the door
     (void)p;
   } catch (const simcar::InputError&) {}
   return 0;

@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-namespace simcar::io {
+namespace simcar {
 
 struct StatedResult {
   std::string section, statement, report, ours;
@@ -43,4 +43,4 @@ struct StatedResult {
 /// runs/<id>/summary.json as run_study writes them). Throws InputError for a malformed row.
 std::vector<StatedResult> compare_stated_results(const std::string& out_dir, const std::string& expected_path);
 
-}  // namespace simcar::io
+}  // namespace simcar

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "simcar/io/run.hpp"
+#include "simcar/run/run.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 struct BatchItem {
   Scenario scenario;
@@ -33,4 +33,4 @@ using Progress = std::function<void(int done, int total, int failed)>;
 /// jobs <= 0: one per hardware thread.
 std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items, int jobs, const Progress& progress = {});
 
-}  // namespace simcar::io
+}  // namespace simcar

@@ -1,5 +1,5 @@
-// The study report page: see simcar/io/report.hpp.
-#include "simcar/io/report.hpp"
+// The study report page: see report.hpp.
+#include "report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +12,11 @@
 
 #include "report_page_js.hpp"  // generated from report_page.js
 #include "simcar/core/error.hpp"
-#include "simcar/io/expected.hpp"
+#include "simcar/run/expected.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/version.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -144,7 +144,7 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
     return it->second.at("critical_value").get<double>();
   };
 
-  // --- the comparison with every stated result: data (io/expected.hpp) -------------------------
+  // --- the comparison with every stated result: data (run/expected.hpp) -------------------------
   std::vector<Row> rows;
   if (!expected_path.empty())
     for (const StatedResult& r : compare_stated_results(out_dir, expected_path))
@@ -235,7 +235,7 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
           "id=\"study-plots\"></div>\n"
        << "<script>window.SIMCAR_DATA=" << payload << ";</script>\n<script>" << kReportPageJs << "</script>\n"
        << "</body></html>\n";
-  write_file_whole((dir / "report.html").string(), html.str());
+  io::write_file_whole((dir / "report.html").string(), html.str());
 }
 
-}  // namespace simcar::io
+}  // namespace simcar

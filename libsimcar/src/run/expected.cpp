@@ -1,5 +1,5 @@
-// The report's stated results as data: see simcar/io/expected.hpp.
-#include "simcar/io/expected.hpp"
+// The report's stated results as data: see simcar/run/expected.hpp.
+#include "simcar/run/expected.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -12,7 +12,7 @@
 
 #include "simcar/core/error.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -226,4 +226,4 @@ std::vector<StatedResult> compare_stated_results(const std::string& out_dir, con
   return out;
 }
 
-}  // namespace simcar::io
+}  // namespace simcar

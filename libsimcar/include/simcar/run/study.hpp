@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "simcar/io/batch.hpp"
+#include "simcar/run/batch.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 /// One run of a study: an id, the scenario file (may be empty: defaults) and the overrides.
 struct StudyRun {
@@ -74,7 +74,7 @@ SweepResult run_sweep(const Sweep& sweep, const std::string& base_dir = ".");
 
 struct Study {
   std::string name, description;
-  /// The expected file of stated results (io/expected.hpp), relative to the study file; "" none.
+  /// The expected file of stated results (run/expected.hpp), relative to the study file; "" none.
   std::string expected;
   std::vector<StudyRun> runs;  ///< the list, then the grids expanded
   std::vector<LimitSearch> limits;
@@ -111,8 +111,8 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = 
 /// A limit search's result as the JSON of limit.json (critical_value, bracket, every run).
 std::string limit_json_text(const LimitResult& r);
 
-/// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json,
-/// report.html). jobs <= 0: all cores. Returns the number of failed runs and limit searches.
+/// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json;
+/// the `simcar study` command adds report.html). jobs <= 0: all cores. Returns the number of failed runs and limit searches.
 /// With `resume`, a run whose runs/<id>/summary.json is whole and was made by the same
 /// scenario, and a limit search whose limit.json matches, are read back instead of rerun (a
 /// run's summary is written last, so its presence means the run finished); the tables come
@@ -130,4 +130,4 @@ struct AxleSteady {
 };
 std::array<AxleSteady, 4> steady_curving(const Scenario& s);
 
-}  // namespace simcar::io
+}  // namespace simcar

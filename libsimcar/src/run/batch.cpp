@@ -1,5 +1,5 @@
-// Parallel runs: see simcar/io/batch.hpp.
-#include "simcar/io/batch.hpp"
+// Parallel runs: see simcar/run/batch.hpp.
+#include "simcar/run/batch.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -8,7 +8,7 @@
 
 #include "simcar/core/error.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 void parallel_for(int n, int jobs, const std::function<void(int)>& body) {
   if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -44,4 +44,4 @@ std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items, int jobs
   return results;
 }
 
-}  // namespace simcar::io
+}  // namespace simcar

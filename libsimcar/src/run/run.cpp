@@ -1,5 +1,5 @@
-// One scenario end to end: see simcar/io/run.hpp.
-#include "simcar/io/run.hpp"
+// One scenario end to end: see simcar/run/run.hpp.
+#include "simcar/run/run.hpp"
 
 #include <charconv>
 #include <chrono>
@@ -18,7 +18,7 @@
 #include "simcar/output/criteria.hpp"
 #include "simcar/core/units.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -111,12 +111,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   else steady = integrate::solve_steady(m, prepared.start_inputs());
 
   const auto& table = output::channel_table();
-  std::unique_ptr<AtomicFile> csv;
+  std::unique_ptr<io::AtomicFile> csv;
   if (!options.out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(options.out_dir, ec);
     if (ec) throw OutputError(options.out_dir + ": cannot create the output folder (" + ec.message() + ")");
-    csv = std::make_unique<AtomicFile>((fs::path(options.out_dir) / "timeseries.csv").string());
+    csv = std::make_unique<io::AtomicFile>((fs::path(options.out_dir) / "timeseries.csv").string());
     auto& o = csv->stream();
     o << "time_s,distance_ft";
     if (options.channels.empty())
@@ -249,7 +249,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   summary["peaks"] = jp;
   result.summary_json = summary.dump(2);
   if (csv) {
-    AtomicFile sj((fs::path(options.out_dir) / "summary.json").string());
+    io::AtomicFile sj((fs::path(options.out_dir) / "summary.json").string());
     sj.stream() << result.summary_json << '\n';
     // both files written and synced before either is renamed: a run's results appear together
     csv->close();
@@ -260,4 +260,4 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   return result;
 }
 
-}  // namespace simcar::io
+}  // namespace simcar

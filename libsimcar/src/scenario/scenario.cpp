@@ -1,5 +1,5 @@
-// Scenario JSON: see simcar/io/scenario.hpp.
-#include "simcar/io/scenario.hpp"
+// Scenario JSON: see simcar/scenario/scenario.hpp.
+#include "simcar/scenario/scenario.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -13,7 +13,7 @@
 #include "simcar/track/inputs.hpp"
 #include "simcar/core/units.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 using nlohmann::json;
 
@@ -95,7 +95,7 @@ struct Reader {
     return *it;
   }
   double number(const json& j, const std::string& path, double lo, double hi, const std::string& unit) const {
-    if (!j.is_number()) fail(path, "expected a number, got " + brief(j));
+    if (!j.is_number()) fail(path, "expected a number, got " + io::brief(j));
     const double v = j.get<double>();
     try {
       require_in_range(path, v, lo, hi, unit);
@@ -110,9 +110,9 @@ struct Reader {
     return number(j, path, lo, hi, unit);
   }
   int integer(const json& j, const std::string& path, int lo, int hi) const {
-    if (!j.is_number_integer()) fail(path, "expected a whole number, got " + brief(j));
+    if (!j.is_number_integer()) fail(path, "expected a whole number, got " + io::brief(j));
     if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
-      fail(path, "value " + brief(j) + " is outside the allowed range [" + std::to_string(lo) + ", " +
+      fail(path, "value " + io::brief(j) + " is outside the allowed range [" + std::to_string(lo) + ", " +
                      std::to_string(hi) + "]");
     const auto v = j.get<long long>();
     if (v < lo || v > hi)
@@ -123,21 +123,21 @@ struct Reader {
   std::string choice(const json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
     std::string list;
     for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-    if (!j.is_string()) fail(path, "expected one of " + list + ", got " + brief(j));
+    if (!j.is_string()) fail(path, "expected one of " + list + ", got " + io::brief(j));
     const std::string v = j.get<std::string>();
     for (const char* a : allowed)
       if (v == a) return v;
     fail(path, "'" + v + "' is not one of " + list);
   }
   std::string text(const json& j, const std::string& path) const {
-    if (!j.is_string()) fail(path, "expected a string, got " + brief(j));
+    if (!j.is_string()) fail(path, "expected a string, got " + io::brief(j));
     return j.get<std::string>();
   }
 };
 
 // overlays `src` on `dst` (the defaults): every key of src must exist in dst
 void overlay(json& dst, const json& src, const std::string& path, const Reader& r) {
-  if (!src.is_object()) r.fail(path.empty() ? "(document)" : path, "expected an object, got " + brief(src));
+  if (!src.is_object()) r.fail(path.empty() ? "(document)" : path, "expected an object, got " + io::brief(src));
   for (auto it = src.begin(); it != src.end(); ++it) {
     const std::string p = path.empty() ? it.key() : path + "." + it.key();
     const auto d = dst.find(it.key());
@@ -344,8 +344,8 @@ Scenario parse_document(const json& given, const std::string& source, const std:
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<std::string>& sets) {
-  // strict: bounded nesting, no duplicate keys, brief messages (io/json.hpp)
-  return parse_document(parse_json_strict(text, source), source, sets);
+  // strict: bounded nesting, no duplicate keys, io::brief messages (io/json.hpp)
+  return parse_document(io::parse_json_strict(text, source), source, sets);
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& sets) {
@@ -419,4 +419,4 @@ track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp) {
   return ts;
 }
 
-}  // namespace simcar::io
+}  // namespace simcar

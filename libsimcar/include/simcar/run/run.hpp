@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "simcar/integrate/simulate.hpp"
-#include "simcar/io/scenario.hpp"
+#include "simcar/scenario/scenario.hpp"
 #include "simcar/output/measures.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 /// A scenario made ready to integrate: its wheel/rail pair, its track, the car's placement on
 /// it and the model. Not copyable (the course points at the geometry it holds).
@@ -71,4 +71,4 @@ std::vector<int> channels_from_names(const std::string& list);
 /// long runs.
 double projected_output_bytes(const Scenario& s, const RunOptions& options);
 
-}  // namespace simcar::io
+}  // namespace simcar

@@ -2,18 +2,18 @@
 /// \file report.hpp
 /// The report of a study: DIR/report.html, one self-contained page (inline data, SVG drawn by
 /// a small script, no network): the comparison with each stated result of the 1983 report
-/// (rows of an expected file, io/expected.hpp) with a verdict, the regenerated limit tables
+/// (rows of an expected file, run/expected.hpp) with a verdict, the regenerated limit tables
 /// beside the report's, and the plots (time histories of any run, peak force against gauge and
 /// friction, the wheel-drop cross plot with the rail-restraint line, wavelength plots, roll
 /// against speed rising and falling).
 
 #include <string>
 
-namespace simcar::io {
+namespace simcar {
 
 /// Reads DIR/results.json and DIR/runs/*/ (as run_study writes them) and writes DIR/report.html.
-/// With `expected_path` (an expected file, io/expected.hpp) the page opens with the comparison
+/// With `expected_path` (an expected file, run/expected.hpp) the page opens with the comparison
 /// of each stated result; without it, with the study's tables and plots alone.
 void write_report(const std::string& out_dir, const std::string& expected_path = "");
 
-}  // namespace simcar::io
+}  // namespace simcar

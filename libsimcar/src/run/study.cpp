@@ -1,5 +1,5 @@
-// Studies, limit searches and steady curving tables: see simcar/io/study.hpp.
-#include "simcar/io/study.hpp"
+// Studies, limit searches and steady curving tables: see simcar/run/study.hpp.
+#include "simcar/run/study.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -18,10 +18,9 @@
 #include "simcar/integrate/steady.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/io/json.hpp"
-#include "simcar/io/report.hpp"
 #include "simcar/core/units.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -34,7 +33,7 @@ namespace {
 
 void only_keys(const json& j, std::initializer_list<const char*> keys, const std::string& source,
                const std::string& path) {
-  if (!j.is_object()) bad(source, path, "expected an object, got " + brief(j));
+  if (!j.is_object()) bad(source, path, "expected an object, got " + io::brief(j));
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool known = false;
     for (const char* k : keys) known = known || it.key() == k;
@@ -45,7 +44,7 @@ void only_keys(const json& j, std::initializer_list<const char*> keys, const std
 std::string text(const json& j, const char* key, const std::string& source, const std::string& path,
                  const std::string& fallback = "") {
   if (!j.contains(key)) return fallback;
-  if (!j.at(key).is_string()) bad(source, path + "." + key, "expected a string, got " + brief(j.at(key)));
+  if (!j.at(key).is_string()) bad(source, path + "." + key, "expected a string, got " + io::brief(j.at(key)));
   return j.at(key).get<std::string>();
 }
 
@@ -115,7 +114,7 @@ Study load_study(const std::string& path) {
   if (!in) throw InputError(path, "cannot open the study file");
   std::stringstream buf;
   buf << in.rdbuf();
-  const json j = parse_json_strict(buf.str(), path);
+  const json j = io::parse_json_strict(buf.str(), path);
   only_keys(j, {"name", "description", "expected", "set", "runs", "grids", "limits", "sweeps"}, path, "study");
   // "set" at the top applies to every run and limit search, before their own "set"
   const auto common = sets(j, path, "study");
@@ -563,15 +562,15 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
       ++failed;
     }
     fs::create_directories(fs::path(out_dir) / "limits" / limits[i].search.id);
-    write_file_whole((fs::path(out_dir) / "limits" / limits[i].search.id / "limit.json").string(), l.dump(2) + "\n");
+    io::write_file_whole((fs::path(out_dir) / "limits" / limits[i].search.id / "limit.json").string(), l.dump(2) + "\n");
     jl.push_back(l);
   }
-  write_file_whole((fs::path(out_dir) / "results.csv").string(), csv.str());
+  io::write_file_whole((fs::path(out_dir) / "results.csv").string(), csv.str());
   json js = json::array();
   // a sweep point that fails (the car leaving the model's range on a branch) is a result of the
   // sweep, recorded with its message; the study's count of failures is of runs and limits
   for (const auto& sw : sweeps) js.push_back(sweep_json(sw));
-  write_file_whole((fs::path(out_dir) / "results.json").string(),
+  io::write_file_whole((fs::path(out_dir) / "results.json").string(),
                    json{{"study", study.name},
                         {"description", study.description},
                         {"runs", runs},
@@ -579,7 +578,6 @@ int run_study(const Study& study, const std::string& study_dir, const std::strin
                         {"sweeps", js}}
                            .dump(2) +
                        "\n");
-  write_report(out_dir, study.expected.empty() ? "" : (fs::path(study_dir) / study.expected).string());
   return failed;
 }
 
@@ -603,4 +601,4 @@ std::array<AxleSteady, 4> steady_curving(const Scenario& s) {
   return out;
 }
 
-}  // namespace simcar::io
+}  // namespace simcar

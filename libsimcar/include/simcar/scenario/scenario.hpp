@@ -15,7 +15,7 @@
 #include "simcar/params/wheelrail.hpp"
 #include "simcar/track/geometry.hpp"
 
-namespace simcar::io {
+namespace simcar {
 
 /// The track of a scenario, in the units of the report's tables (deg, in, ft).
 struct TrackScenario {
@@ -105,4 +105,4 @@ std::string to_json_string(const Scenario& s, int indent = 2);
 WheelRailParams resolved_wheel_rail(const Scenario& s);
 track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp);
 
-}  // namespace simcar::io
+}  // namespace simcar
