@@ -24,6 +24,8 @@ add_library(simcar
   src/io/files.cpp
   src/scenario/scenario.cpp
   src/run/run.cpp
+  src/run/recorder.cpp
+  src/run/summary.cpp
   src/run/batch.cpp
   src/run/study.cpp
   src/run/expected.cpp

@@ -19,6 +19,7 @@ add_executable(simcar_tests
   test_report_parameters.cpp
   test_output.cpp
   test_io.cpp
+  test_run_summary.cpp
   test_criteria.cpp
   test_vehicle_file.cpp
   test_contact.cpp

@@ -13,6 +13,7 @@
 #include "report_page_js.hpp"  // generated from report_page.js
 #include "simcar/core/error.hpp"
 #include "simcar/run/expected.hpp"
+#include "simcar/run/summary.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/version.hpp"
 
@@ -109,28 +110,28 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
   for (const json& r : results.at("runs")) {
     json e = {{"id", r.at("id")}, {"status", r.at("status")}, {"description", r.value("description", "")}};
     if (r.at("status") != "failed") {
-      std::ifstream sj(dir / "runs" / r.at("id").get<std::string>() / "summary.json");
-      if (sj) {
-        const json s = json::parse(sj);
-        const json& t = s.at("scenario").at("track");
-        e["curve_deg"] = t.at("curve_deg");
-        e["gauge_min_in"] = t.at("gauge_min_in");
-        e["gauge_max_in"] = t.at("gauge_max_in");
-        e["crosslevel_cusp_in"] = t.at("crosslevel_cusp_in");
-        e["sine_wavelength_ft"] = t.at("sine_wavelength_ft");
-        e["sine_double_amplitude_in"] = t.at("sine_double_amplitude_in");
-        e["mu"] = s.at("scenario").at("wheel_rail").at("mu");
-        e["speed_mph"] = s.at("scenario").at("speed_mph");
-        e["peak_force"] = s.at("peaks").at("axle1_left_lateral_force_lbf").at("max");
-        e["inner_l_over_v"] = s.at("peaks").at("axle1_right_l_over_v").at("max");
-        e["roll"] = s.at("measures").at("roll_exceeds_5deg").at("value");
-        e["measures"] = s.at("measures");
-        const double sine = t.at("sine_double_amplitude_in"), xl = t.at("crosslevel_cusp_in");
-        const double cusp = t.at("gauge_max_in").get<double>() - t.at("gauge_min_in").get<double>();
-        e["kind"] = sine > 0   ? "sine"
-                    : xl > 0   ? (t.at("curve_deg").get<double>() == 0.0 ? "rock" : "xlevel")
-                    : cusp > 0 ? "cusp"
-                               : "steady";
+      const fs::path sp = dir / "runs" / r.at("id").get<std::string>() / "summary.json";
+      std::error_code ec;
+      if (fs::exists(sp, ec)) {
+        const RunSummary s = read_summary(sp.string());
+        const TrackScenario& t = s.scenario.track;
+        e["curve_deg"] = t.curve_deg;
+        e["gauge_min_in"] = t.gauge_min_in;
+        e["gauge_max_in"] = t.gauge_max_in;
+        e["crosslevel_cusp_in"] = t.crosslevel_cusp_in;
+        e["sine_wavelength_ft"] = t.sine_wavelength_ft;
+        e["sine_double_amplitude_in"] = t.sine_double_amplitude_in;
+        e["mu"] = s.scenario.wheel_rail.friction;
+        e["speed_mph"] = s.scenario.speed_mph;
+        e["peak_force"] = s.peak(output::Channel::axle1_left_lateral_force_lbf).max;
+        e["inner_l_over_v"] = s.peak(output::Channel::axle1_right_l_over_v).max;
+        e["roll"] = s.measure(output::MeasureId::roll_exceeds_5deg).peak;
+        e["measures"] = json::parse(summary_json_text(s)).at("measures");  // as summary.json writes them
+        const double cusp = t.gauge_max_in - t.gauge_min_in;
+        e["kind"] = t.sine_double_amplitude_in > 0 ? "sine"
+                    : t.crosslevel_cusp_in > 0     ? (t.curve_deg == 0.0 ? "rock" : "xlevel")
+                    : cusp > 0                     ? "cusp"
+                                                   : "steady";
       }
       e["trace"] = read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv");
     }

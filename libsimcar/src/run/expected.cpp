@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "simcar/core/error.hpp"
+#include "simcar/run/summary.hpp"
 
 namespace simcar {
 
@@ -50,17 +51,17 @@ class Study {
     for (const json& r : results.at("runs")) runs_[r.at("id").get<std::string>()] = r;
     for (const json& l : results.at("limits")) limits_[l.at("id").get<std::string>()] = l;
   }
-  // a run's summary.json, or null when the run is missing or failed
-  const json* summary(const std::string& id) {
+  // a run's summary, or null when the run is missing or failed
+  const RunSummary* summary(const std::string& id) {
     const auto r = runs_.find(id);
     if (r == runs_.end() || r->second.at("status") == "failed") return nullptr;
     auto [it, fresh] = summaries_.try_emplace(id);
     if (fresh) {
       std::error_code ec;
       const fs::path p = dir_ / "runs" / id / "summary.json";
-      if (fs::exists(p, ec)) it->second = read_json(p);
+      if (fs::exists(p, ec)) it->second = read_summary(p.string());
     }
-    return it->second.is_null() ? nullptr : &it->second;
+    return it->second ? &*it->second : nullptr;
   }
   std::optional<double> limit(const std::string& id) const {
     const auto l = limits_.find(id);
@@ -70,7 +71,8 @@ class Study {
 
  private:
   fs::path dir_;
-  std::map<std::string, json> runs_, limits_, summaries_;
+  std::map<std::string, json> runs_, limits_;
+  std::map<std::string, std::optional<RunSummary>> summaries_;
 };
 
 [[noreturn]] void bad(const std::string& where, const std::string& what) { throw InputError(where, what); }
@@ -78,22 +80,24 @@ class Study {
 // one run's quantity: a peak or a measure
 Value run_value(Study& st, const std::string& id, const json& q, const std::string& where) {
   Value v;
-  const json* s = st.summary(id);
+  const RunSummary* s = st.summary(id);
   if (s == nullptr) return v;
   v.present = true;
   if (q.contains("peak")) {
     const std::string of = q.value("of", "max");
-    v.number = s->at("peaks").at(q.at("peak").get<std::string>()).at(of).get<double>();
+    if (of != "max" && of != "min") bad(where, "\"of\" is \"max\" or \"min\", not '" + of + "'");
+    const ChannelPeak& p = s->peak(output::channel_from_name(q.at("peak").get<std::string>(), where));
+    v.number = of == "max" ? p.max : p.min;
     v.text = fmt(v.number, 5);
   } else if (q.contains("measure")) {
-    const json& m = s->at("measures").at(q.at("measure").get<std::string>());
+    const output::Measure& m = s->measure(output::measure_from_name(q.at("measure").get<std::string>()));
     if (q.value("field", "value") == "crossed") {
       v.is_bool = true;
-      v.truth = m.at("crossed").get<bool>();
+      v.truth = m.crossed;
       v.text = v.truth ? "crossed" : "not crossed";
     } else {
-      v.number = m.at("value").get<double>();
-      v.text = fmt(v.number, 4) + " " + m.at("unit").get<std::string>();
+      v.number = m.peak;
+      v.text = fmt(v.number, 4) + " " + m.unit;
     }
   } else {
     bad(where, "a run quantity needs \"peak\" or \"measure\"");
@@ -143,7 +147,8 @@ Value quantity(Study& st, const json& q, const std::string& where) {
       if (better) {
         v.number = one.number;
         best_id = id;
-        if (agg == "argmax") best_by = st.summary(id)->at("scenario").at(q.at("by").get<std::string>()).get<double>();
+        if (agg == "argmax")  // a top-level scenario field, e.g. speed_mph
+          best_by = json::parse(to_json_string(st.summary(id)->scenario)).at(q.at("by").get<std::string>()).get<double>();
       }
     } else {
       bad(where, "unknown aggregate '" + agg + "'");

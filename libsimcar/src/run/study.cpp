@@ -316,40 +316,14 @@ namespace {
 // a finished run's result read back from its summary.json (for --resume); nullopt unless the
 // file is whole and was made by the same scenario
 std::optional<RunResult> finished_run(const fs::path& summary, const Scenario& s) try {
-  std::ifstream in(summary);
-  if (!in) return std::nullopt;
-  const json j = json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("scenario") || j.at("scenario") != json::parse(to_json_string(s)))
-    return std::nullopt;
+  std::error_code ec;
+  if (!fs::exists(summary, ec)) return std::nullopt;
   RunResult r;
-  r.scenario = s;
-  r.measures = output::MeasureTracker().measures();
-  for (auto& m : r.measures) {
-    const json& e = j.at("measures").at(m.name);
-    m.peak = e.at("value");
-    m.peak_at_ft = e.at("at_ft");
-    m.peak_at_s = e.at("at_s");
-    m.peak_axle = e.value("axle", 0);
-    m.crossed = e.at("crossed");
-    m.first_crossed_at_ft = e.at("first_crossed_at_ft").is_null() ? 0.0 : e.at("first_crossed_at_ft").get<double>();
-    m.seen = true;
-  }
-  r.peak_axle1_left_force_lbf = j.at("peaks").at("axle1_left_lateral_force_lbf").at("max");
-  r.wall_time_s = j.at("wall_time_s");
-  r.stats.simulated_time = j.at("simulated_time_s");
-  r.stats.steps = j.at("steps");
-  r.stats.evaluations = j.at("evaluations");
-  const json& d = j.at("derailed");
-  if (!d.is_null()) {
-    r.stats.derailment = {true,
-                          d.at("at_s"),
-                          units::ft_to_in(d.at("at_ft").get<double>()),
-                          d.at("axle"),
-                          d.at("wheel") == "left",
-                          d.at("overlap_in")};
-  }
+  static_cast<RunSummary&>(r) = read_summary(summary.string());
+  if (to_json_string(r.scenario) != to_json_string(s)) return std::nullopt;
+  r.peak_axle1_left_force_lbf = r.peak(output::Channel::axle1_left_lateral_force_lbf).max;
   return r;
-} catch (const json::exception&) {  // a damaged file: run again
+} catch (const InputError&) {  // a damaged file: run again
   return std::nullopt;
 }
 

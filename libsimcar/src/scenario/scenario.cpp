@@ -361,6 +361,13 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 
 std::string to_json_string(const Scenario& s, int indent) { return to_json(s).dump(indent); }
 
+Scenario scenario_from_run_json(const std::string& text, const std::string& source) {
+  const Reader r{source};
+  json doc = to_json(Scenario{});
+  overlay(doc, io::parse_json_strict(text, source), "", r);
+  return from_json(doc, r);
+}
+
 WheelRailParams resolved_wheel_rail(const Scenario& s) {
   WheelRailParams w = s.wheel_rail;
   if (s.wheel_rail_profile == "worn_wide_gauge")

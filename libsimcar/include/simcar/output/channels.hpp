@@ -18,8 +18,11 @@
 ///    where the wheel has dropped (the wheel_drop measures report that event).
 
 #include <array>
+#include <cstddef>
+#include <string>
 
 #include "simcar/integrate/simulate.hpp"
+#include "simcar/output/channel_list.hpp"
 
 namespace simcar::output {
 
@@ -34,8 +37,22 @@ inline constexpr int kExtraChannels = 9;
 inline constexpr int kChannels = kReportChannels + kExtraChannels;
 using Channels = std::array<double, kChannels>;
 
+/// Every channel by name, in table order: `peaks[ix(Channel::axle1_left_lateral_force_lbf)]`.
+enum class Channel : int {
+#define SIMCAR_CHANNEL_ENUM(name, unit, description) name,
+  SIMCAR_CHANNELS(SIMCAR_CHANNEL_ENUM)
+#undef SIMCAR_CHANNEL_ENUM
+};
+/// The index of a channel in channel_table() and Channels; `offset` steps to the channel that
+/// many places on (the four axles' channels of one kind are consecutive: static_asserts in
+/// channels.cpp).
+constexpr std::size_t ix(Channel c, int offset = 0) { return static_cast<std::size_t>(static_cast<int>(c) + offset); }
+
 /// The channel table, report channels first (index 0 is channel 1).
 const std::array<ChannelInfo, kChannels>& channel_table();
+
+/// The channel of that name; throws InputError (field `field`) naming it otherwise.
+Channel channel_from_name(const std::string& name, const std::string& field = "channel");
 
 /// §2.4.3 distance to wheel drop of axle i, in: right wheel 3.07 - CR_i - y_i, left wheel
 /// 3.07 - CR_i + y_i (0.5 (64.5 +- 0.3 - gauge) with the 1.25 in margin). Zero is derailment.

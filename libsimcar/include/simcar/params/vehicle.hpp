@@ -76,6 +76,9 @@ struct VehicleParams {
   double tram_clearance_angle = 0.05236;  ///< Psi_NT, rad
 
   double gravity = units::standard_gravity_in_s2;  ///< g, in/s^2
+
+  /// Axle 1 to axle 4, in: 2 (L_T + A) (App. B.1's geometry).
+  double axle_spread() const { return 2.0 * (truck_semi_spacing + half_wheelbase); }
 };
 
 /// Calls `v(name, field, unit, lo, hi)` for every parameter, in declaration order. The single

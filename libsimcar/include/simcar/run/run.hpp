@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "simcar/integrate/simulate.hpp"
+#include "simcar/run/recorder.hpp"
+#include "simcar/run/summary.hpp"
 #include "simcar/scenario/scenario.hpp"
-#include "simcar/output/measures.hpp"
 
 namespace simcar {
 
@@ -48,19 +49,20 @@ struct RunOptions {
   /// with axle 1 at `start_in` along the track.
   std::optional<model::State> initial_state;
   double start_in = 0.0;
+  /// Called with every sample (every step of the reduced integrators) and its channels, for a
+  /// program that wants the time histories without reading timeseries.csv.
+  ChannelObserver observer;
 };
 
-struct RunResult {
-  Scenario scenario;
-  integrate::RunStats stats;
-  std::array<output::Measure, output::kMeasures> measures;
-  double wall_time_s = 0;
-  double peak_axle1_left_force_lbf = 0;  ///< the lead outer wheel of the report's runs
-  std::string summary_json;              ///< what summary.json holds
+/// A run's summary (what summary.json holds), with the state it ended in.
+struct RunResult : RunSummary {
+  double peak_axle1_left_force_lbf = 0;  ///< the lead outer wheel of the report's runs (= its channel's max)
   model::State final_state = model::State::Zero();  ///< the state at the end of the run
 };
 
-/// Throws InputError for an invalid scenario, NumericalError when the run fails.
+/// Runs in stages: prepare (the car, the track, the model), the start state (steady curving,
+/// §5.2.1, or a continuation), integrate with a Recorder seeing every step, then write both
+/// files together. Throws InputError for an invalid scenario, NumericalError when the run fails.
 RunResult run_scenario(const Scenario& s, const RunOptions& options);
 
 /// The channel indices of a comma-separated list of channel names ("all": every channel);

@@ -101,6 +101,10 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
 /// The scenario as run, as JSON (every field).
 std::string to_json_string(const Scenario& s, int indent = 2);
 
+/// Reads back what to_json_string wrote (a run's summary.json): every field is checked as on
+/// loading, but vehicle and geometry files are taken as already resolved.
+Scenario scenario_from_run_json(const std::string& json_text, const std::string& source);
+
 /// What a scenario becomes: the wheel/rail parameters (profile + overrides) and the track.
 WheelRailParams resolved_wheel_rail(const Scenario& s);
 track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp);

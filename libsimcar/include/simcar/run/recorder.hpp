@@ -1,0 +1,56 @@
+#pragma once
+/// \file recorder.hpp
+/// What a run records while it integrates: every channel at every step (output/channels.hpp),
+/// their peaks, the report's measures, today's criteria, and the rows of timeseries.csv at the
+/// output interval. One object, fed one sample at a time (integrate::Observer), so a scenario
+/// program that integrates on its own gets the same results as run_scenario.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "simcar/io/files.hpp"
+#include "simcar/run/summary.hpp"
+
+namespace simcar {
+
+/// Called with every sample and its channels (valid during the call only).
+using ChannelObserver = std::function<void(const integrate::Sample&, const output::Channels&)>;
+
+struct RecorderOptions {
+  double output_interval_s = 0.01;  ///< row spacing in time ...
+  double output_interval_ft = 0.0;  ///< ... or, when > 0, in feet of track
+  std::vector<int> channels;        ///< the channels of a row, by table index; empty: all
+};
+
+class Recorder {
+ public:
+  /// `csv`: where rows go (nullptr: no rows). Throws InputError for a bad interval or channel.
+  Recorder(const model::Model& m, const WheelRailParams& wheel_rail, const RecorderOptions& options,
+           io::AtomicFile* csv, ChannelObserver also = {});
+  void observe(const integrate::Sample& s);
+  /// Peaks, measures and criteria into `summary`.
+  void finish(RunSummary& summary) const;
+  const model::State& last_state() const { return last_state_; }
+
+ private:
+  void write_row(const integrate::Sample& s, double at_ft);
+  const model::Model& m_;
+  RecorderOptions options_;
+  io::AtomicFile* csv_;
+  ChannelObserver also_;
+  std::array<ChannelPeak, output::kChannels> peaks_{};
+  output::MeasureTracker measures_;
+  std::unique_ptr<output::CriteriaTracker> criteria_;
+  output::CriteriaInput criteria_input_{};
+  output::Channels channels_{};
+  double next_row_ = 0.0;
+  std::string row_;
+  model::State last_state_ = model::State::Zero();
+};
+
+/// The header line of timeseries.csv for these channels (empty: all).
+std::string timeseries_header(const std::vector<int>& channels);
+
+}  // namespace simcar

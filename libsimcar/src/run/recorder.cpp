@@ -1,0 +1,107 @@
+// What a run records: see simcar/run/recorder.hpp.
+#include "simcar/run/recorder.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "simcar/core/error.hpp"
+#include "simcar/core/units.hpp"
+
+namespace simcar {
+
+namespace {
+
+// appends v in the shortest form that reads back to the same double
+void append_number(std::string& line, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  line.append(buf, r.ptr);
+}
+
+}  // namespace
+
+std::string timeseries_header(const std::vector<int>& channels) {
+  const auto& table = output::channel_table();
+  std::string h = "time_s,distance_ft";
+  if (channels.empty())
+    for (const auto& c : table) h += std::string(",") + c.name;
+  for (int k : channels) {
+    if (k < 0 || k >= output::kChannels)
+      throw InputError("channels", "index " + std::to_string(k) + " is not a channel (0-" +
+                                       std::to_string(output::kChannels - 1) + ")");
+    h += std::string(",") + table[static_cast<std::size_t>(k)].name;
+  }
+  return h;
+}
+
+Recorder::Recorder(const model::Model& m, const WheelRailParams& wheel_rail, const RecorderOptions& options,
+                   io::AtomicFile* csv, ChannelObserver also)
+    : m_(m), options_(options), csv_(csv), also_(std::move(also)) {
+  if (!(options.output_interval_s > 0.0) || !(options.output_interval_ft >= 0.0))
+    throw InputError("output_interval", "the row interval must be > 0 s (or >= 0 ft)");
+  // today's criteria (output/criteria.hpp), with the run's flange angle and friction in Nadal's limit
+  output::CriteriaSettings settings;
+  output::set_wheel_rail(settings, wheel_rail.flange_angle_deg, wheel_rail.friction);
+  criteria_ = std::make_unique<output::CriteriaTracker>(settings);
+  criteria_input_.static_wheel_load = m.derived.static_wheel_load;
+  if (csv_) csv_->stream() << timeseries_header(options.channels) << '\n';
+}
+
+void Recorder::observe(const integrate::Sample& s) {
+  output::compute_channels(m_, s, channels_);
+  measures_.observe(s);
+  criteria_input_.time_s = s.time;
+  criteria_input_.distance_in = s.distance;
+  for (int i = 0; i < 4; ++i) {
+    const auto& w = s.data.wheelset[i];
+    criteria_input_.axle[i] = {{w.force_left, s.data.load_left[i / 2]},
+                               {w.force_right, s.data.load_right[i / 2]},
+                               s.data.local[model::axle_yaw_connection(i)]};
+  }
+  criteria_->observe(criteria_input_);
+  last_state_ = s.state;
+  const double at_ft = units::in_to_ft(s.distance);
+  const auto& table = output::channel_table();
+  for (int k = 0; k < output::kChannels; ++k) {
+    const double v = channels_[static_cast<std::size_t>(k)];
+    if (!std::isfinite(v))
+      throw NumericalError("at t = " + detail::format_number(s.time) + " s: channel " +
+                           table[static_cast<std::size_t>(k)].name + " is not finite");
+    peaks_[static_cast<std::size_t>(k)].observe(v, at_ft);
+  }
+  if (also_) also_(s, channels_);
+  // rows every output_interval_s of time, or every output_interval_ft of track
+  const double at = options_.output_interval_ft > 0.0 ? at_ft : s.time;
+  if (csv_ && at >= next_row_ - 1e-9) {
+    write_row(s, at_ft);
+    const double step = options_.output_interval_ft > 0.0 ? options_.output_interval_ft : options_.output_interval_s;
+    next_row_ = next_row_ + step > at ? next_row_ + step : at + step;
+  }
+}
+
+void Recorder::write_row(const integrate::Sample& s, double at_ft) {
+  row_.clear();
+  append_number(row_, s.time);
+  row_ += ',';
+  append_number(row_, at_ft);
+  if (options_.channels.empty())
+    for (double x : channels_) {
+      row_ += ',';
+      append_number(row_, x);
+    }
+  for (int k : options_.channels) {
+    row_ += ',';
+    append_number(row_, channels_[static_cast<std::size_t>(k)]);
+  }
+  row_ += '\n';
+  csv_->stream() << row_;
+  csv_->check();  // a full disk stops the run when it happens
+}
+
+void Recorder::finish(RunSummary& summary) const {
+  summary.peaks = peaks_;
+  summary.measures = measures_.measures();
+  summary.criteria = criteria_->results();
+}
+
+}  // namespace simcar
