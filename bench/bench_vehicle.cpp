@@ -30,7 +30,7 @@ simcar::Scenario sample(double speed_mph = 15.0) {
 }
 
 double peak(simcar::Scenario s, const std::string& integrator, double dt, double rtol = 1e-7) {
-  s.integrator = integrator;
+  s.integrator = simcar::parse_choice<simcar::integrate::Integrator>("integrator", integrator);
   s.dt_s = dt;
   if (integrator == "full") {
     s.full_relative_tolerance = rtol;
@@ -97,7 +97,7 @@ const Matched& matched() {
 
 simcar::Scenario at_matched(simcar::Scenario s, const std::string& integrator) {
   const Matched& m = matched();
-  s.integrator = integrator;
+  s.integrator = simcar::parse_choice<simcar::integrate::Integrator>("integrator", integrator);
   if (integrator == "reduced-newton") s.dt_s = m.newton_dt;
   if (integrator == "reduced-lagged") s.dt_s = m.lagged_dt;
   if (integrator == "full") {

@@ -20,6 +20,7 @@ add_executable(simcar_tests
   test_output.cpp
   test_io.cpp
   test_run_summary.cpp
+  test_scenario_fields.cpp
   test_criteria.cpp
   test_vehicle_file.cpp
   test_contact.cpp

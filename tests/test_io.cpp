@@ -18,13 +18,13 @@ namespace fs = std::filesystem;
 TEST_CASE("the default scenario is the report's sample run", "[io]") {
   const simcar::Scenario s = simcar::load_scenario("", {});
   CHECK(s.track.curve_deg == 5.0);
-  CHECK(s.track.curve_direction == "right");
+  CHECK(s.track.curve_direction == simcar::track::CurveDirection::right);
   CHECK(s.track.gauge_min_in == 56.5);
   CHECK(s.track.gauge_max_in == 58.0);
   CHECK(s.speed_mph == 15.0);
   CHECK(*s.track.balance_speed_mph == 15.0);
   CHECK(s.wheel_rail.friction == 0.5);
-  CHECK(s.wheel_rail_profile == "new");
+  CHECK(s.wheel_rail_profile == simcar::WheelProfile::new_wheels);
   const track::TrackSpec ts = simcar::track_spec(s, s.vehicle);
   REQUIRE(ts.segments.size() == 2);
   CHECK(ts.segments[0].length == Approx(2 * 468.0));  // two rail lengths of steady curve
@@ -38,10 +38,10 @@ TEST_CASE("a set option overrides any field by its dotted path", "[io]") {
                              "track.superelevation_in=2.0", "vehicle.body_mass=600", "integrator=full"});
   CHECK(s.speed_mph == 20.0);
   CHECK(s.wheel_rail.friction == 0.375);
-  CHECK(s.track.curve_direction == "left");
+  CHECK(s.track.curve_direction == simcar::track::CurveDirection::left);
   CHECK(*s.track.superelevation_in == 2.0);
   CHECK(s.vehicle.body_mass == 600.0);
-  CHECK(s.integrator == "full");
+  CHECK(s.integrator == simcar::integrate::Integrator::full);
   CHECK(simcar::track_spec(s, s.vehicle).segments[1].cusp_right == Approx(1.5));  // the outer rail of a left curve
   CHECK(simcar::track_spec(s, s.vehicle).superelevation == 2.0);
 }

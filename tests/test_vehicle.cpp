@@ -35,7 +35,7 @@ History simulate(const simcar::Scenario& s) {
   const simcar::Prepared b(s);
   const integrate::SteadyState st = integrate::solve_steady(b.model, b.start_inputs());
   integrate::Settings set;
-  set.method = integrate::integrator_from_string(s.integrator);
+  set.method = s.integrator;
   set.dt = s.dt_s;
   History h;
   const double duration = b.geometry.length() / b.speed;
@@ -73,7 +73,7 @@ TEST_CASE("ideal tangent track: the car stays at rest at its static values", "[v
     simcar::Scenario s = sample(2);
     s.track.curve_deg = 0.0;
     s.track.gauge_max_in = s.track.gauge_min_in;
-    s.integrator = method;
+    s.integrator = simcar::parse_choice<simcar::integrate::Integrator>("integrator", method);
     const simcar::RunResult r = simcar::run_scenario(s, {});
     INFO(method);
     CHECK(r.measures[0].peak < 1e-9);  // body roll, deg
@@ -123,10 +123,10 @@ TEST_CASE("mirror: a left-hand curve with mirrored cusps gives the mirrored resp
   for (const auto& [method, tolerance] :
        {std::pair<const char*, double>{"reduced-lagged", 1e-10}, {"reduced-newton", 1e-5}, {"full", 1e-4}}) {
     simcar::Scenario right = sample(3);
-    right.track.joints = "symmetric";  // the cusped rail's joints at the same stations either way
-    right.integrator = method;
+    right.track.joints = simcar::JointLayout::symmetric;  // the cusped rail's joints at the same stations either way
+    right.integrator = simcar::parse_choice<simcar::integrate::Integrator>("integrator", method);
     simcar::Scenario left = right;
-    left.track.curve_direction = "left";
+    left.track.curve_direction = simcar::track::CurveDirection::left;
     const History a = simulate(right), b = simulate(left);
     REQUIRE(a.x.size() == b.x.size());
     const double worst = largest_mirror_difference(a, b);
@@ -162,9 +162,9 @@ TEST_CASE("full and reduced-newton agree in steady curving and on crosslevel rol
   s.track.curve_deg = 10.0;
   s.wheel_rail.friction = 0.375;
   s.track.gauge_max_in = s.track.gauge_min_in;
-  s.integrator = "full";
+  s.integrator = simcar::integrate::Integrator::full;
   const double full_steady = simcar::run_scenario(s, {}).peak_axle1_left_force_lbf;
-  s.integrator = "reduced-newton";
+  s.integrator = simcar::integrate::Integrator::reduced_newton;
   const double reduced_steady = simcar::run_scenario(s, {}).peak_axle1_left_force_lbf;
   CHECK(full_steady == Approx(reduced_steady).epsilon(1e-4));
   // rock and roll on tangent: staggered 5/8 in low joints, tight gauge, 15 mph (no flange strikes)
@@ -172,9 +172,9 @@ TEST_CASE("full and reduced-newton agree in steady curving and on crosslevel rol
   r.track.curve_deg = 0.0;
   r.track.gauge_max_in = r.track.gauge_min_in;
   r.track.crosslevel_cusp_in = 0.625;
-  r.integrator = "full";
+  r.integrator = simcar::integrate::Integrator::full;
   const auto full = simcar::run_scenario(r, {});
-  r.integrator = "reduced-newton";
+  r.integrator = simcar::integrate::Integrator::reduced_newton;
   const auto reduced = simcar::run_scenario(r, {});
   std::printf("crosslevel 5/8 in, 15 mph: peak roll full %.4f deg, reduced-newton %.4f deg\n", full.measures[0].peak,
               reduced.measures[0].peak);
@@ -189,12 +189,12 @@ TEST_CASE("sample run: the three integrators side by side", "[vehicle]") {
   std::printf("sample run (6 perturbed rails), peak lead outer wheel lateral force:\n");
   double reduced = 0, full = 0;
   for (const char* method : {"reduced-newton", "full", "reduced-lagged"}) {
-    s.integrator = method;
+    s.integrator = simcar::parse_choice<simcar::integrate::Integrator>("integrator", method);
     try {
       const auto r = simcar::run_scenario(s, {});
       std::printf("  %-15s %8.0f lb  (%.3f s wall)\n", method, r.peak_axle1_left_force_lbf, r.wall_time_s);
-      if (s.integrator == "full") full = r.peak_axle1_left_force_lbf;
-      if (s.integrator == "reduced-newton") reduced = r.peak_axle1_left_force_lbf;
+      if (s.integrator == simcar::integrate::Integrator::full) full = r.peak_axle1_left_force_lbf;
+      if (s.integrator == simcar::integrate::Integrator::reduced_newton) reduced = r.peak_axle1_left_force_lbf;
     } catch (const NumericalError& e) {
       std::printf("  %-15s failed: %s\n", method, e.what());
     }
@@ -227,7 +227,7 @@ TEST_CASE("steady curving is found from tangent to 20 deg, both frictions, eithe
       for (int hand = 0; hand < 2; ++hand) {
         simcar::Scenario s = sample(0);
         s.track.curve_deg = curve;
-        s.track.curve_direction = hand == 0 ? "right" : "left";
+        s.track.curve_direction = hand == 0 ? simcar::track::CurveDirection::right : simcar::track::CurveDirection::left;
         s.wheel_rail.friction = mu;
         const simcar::Prepared b(s);
         const model::InputVector u = b.start_inputs();
@@ -235,7 +235,7 @@ TEST_CASE("steady curving is found from tangent to 20 deg, both frictions, eithe
         model::Data d;
         model::State xd;
         model::derivative(b.model, st.x, u, d, xd);
-        INFO(curve << " deg " << s.track.curve_direction << ", mu " << mu);
+        INFO(curve << " deg " << simcar::name_of(s.track.curve_direction) << ", mu " << mu);
         CHECK(st.residual < 1e-6);
         CHECK(d.acceleration.cwiseAbs().maxCoeff() < 1e-3);  // at rest: in/s^2 or rad/s^2
         outer[hand] = hand == 0 ? d.wheelset[0].force_left : -d.wheelset[0].force_right;
@@ -249,12 +249,12 @@ TEST_CASE("mirror: a left-hand spiral with the default staggered joints mirrors 
   // joints staggered from the outer rail (docs/track.md): with spirals, cusps on the outer rail
   // and low joints, the two hands are exact mirrors; reduced-lagged shows it to round-off
   simcar::Scenario right = sample(4);
-  right.integrator = "reduced-lagged";
+  right.integrator = simcar::integrate::Integrator::reduced_lagged;
   right.track.crosslevel_cusp_in = 0.5;
   right.track.curve_start_ft = 20.0;
   right.track.spiral_in_ft = 150.0;
   simcar::Scenario left = right;
-  left.track.curve_direction = "left";
+  left.track.curve_direction = simcar::track::CurveDirection::left;
   const History a = simulate(right), b = simulate(left);
   REQUIRE(a.x.size() == b.x.size());
   const double worst = largest_mirror_difference(a, b);

@@ -3,6 +3,7 @@
 //   simcar run [SCENARIO.json] [--out DIR] [--integrator NAME] [--dt S] [--set path=value ...]
 //                     one run; no scenario: the report's sample run (Figs. 5.2-1 to 5.2-11)
 //   simcar defaults   the default scenario, every field, as JSON
+//   simcar schema     the scenario's JSON Schema, generated from the loader's field lists
 //   simcar check      the component check values of the report (Nadal limits, friction
 //                     moments, derived parameters, Table 5.2-1, element breakpoints)
 //   simcar --version
@@ -64,6 +65,7 @@ int usage(std::FILE* to) {
                "              compare a study's results with the stated results of an expected file;\n"
                "              exit 5 when a verdict differs from the one the file records\n"
                "  defaults    print the default scenario (every field) as JSON\n"
+               "  schema      print the scenario's JSON Schema (docs/scenario.schema.json)\n"
                "  check       print the component check values of the 1983 report\n"
                "  --version   print the library version\n");
   return to == stdout ? 0 : 2;
@@ -176,7 +178,7 @@ int run(int argc, char** argv) {
                  "make it smaller\n",
                  projected / 1e9);
   std::printf("simcar %s: %s\n  %s\n", version_string(), s.name.c_str(), s.description.c_str());
-  std::printf("  integrator %s, dt %g s\n", s.integrator.c_str(), s.dt_s);
+  std::printf("  integrator %s, dt %g s\n", name_of(s.integrator), s.dt_s);
   const simcar::RunResult r = simcar::run_scenario(s, opt);
   std::printf("  simulated %.2f s in %.3f s wall (%ld steps, %ld evaluations)\n", r.stats.simulated_time, r.wall_time_s,
               r.stats.steps, r.stats.evaluations);
@@ -582,6 +584,10 @@ int main(int argc, char** argv) {
     if (cmd == "contact-table") return contact_table(argc, argv);
     if (cmd == "defaults") {
       std::printf("%s\n", simcar::to_json_string(simcar::load_scenario("", {})).c_str());
+      return 0;
+    }
+    if (cmd == "schema") {  // the scenario's JSON Schema, from the loader's field lists
+      std::fputs(simcar::scenario_schema_text().c_str(), stdout);
       return 0;
     }
     if (cmd == "--version") {

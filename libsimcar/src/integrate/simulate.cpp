@@ -21,21 +21,9 @@ using model::kDof;
 using model::kStates;
 using model::State;
 
-std::string to_string(Integrator i) {
-  switch (i) {
-    case Integrator::full: return "full";
-    case Integrator::reduced_lagged: return "reduced-lagged";
-    case Integrator::reduced_newton: return "reduced-newton";
-  }
-  return "?";
-}
+std::string to_string(Integrator i) { return name_of(i); }
 
-Integrator integrator_from_string(const std::string& name) {
-  if (name == "full") return Integrator::full;
-  if (name == "reduced-lagged") return Integrator::reduced_lagged;
-  if (name == "reduced-newton") return Integrator::reduced_newton;
-  throw InputError("integrator", "'" + name + "' is not one of full, reduced-lagged, reduced-newton");
-}
+Integrator integrator_from_string(const std::string& name) { return parse_choice<Integrator>("integrator", name); }
 
 namespace {
 

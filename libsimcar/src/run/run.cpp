@@ -55,7 +55,7 @@ VehicleParams modelled_vehicle(const Scenario& s) {
   VehicleParams vp = s.vehicle;
   // Readings::body_roll_inertia "centerplate" (App. C.3 listing, HXCINV): the roll inertia
   // about the centre plate, H_T below the centre of gravity (parallel axes)
-  if (s.readings.body_roll_inertia == "centerplate")
+  if (s.readings.body_roll_inertia == BodyRollInertia::centerplate)
     vp.body_roll_inertia += vp.body_mass * vp.cg_height_above_centerplate * vp.cg_height_above_centerplate;
   return vp;
 }
@@ -66,7 +66,7 @@ namespace {
 
 integrate::Settings integrator_settings(const Scenario& s) {
   integrate::Settings settings;
-  settings.method = integrate::integrator_from_string(s.integrator);
+  settings.method = s.integrator;
   settings.dt = s.dt_s;
   settings.relative_tolerance = s.full_relative_tolerance;
   settings.absolute_tolerance = s.full_absolute_tolerance;

@@ -41,7 +41,7 @@ output::Where where_from(const json& e) {
 std::string summary_json_text(const RunSummary& s) {
   json summary;
   summary["scenario"] = json::parse(to_json_string(s.scenario));
-  summary["integrator"] = s.scenario.integrator;
+  summary["integrator"] = name_of(s.scenario.integrator);
   summary["dt_s"] = s.scenario.dt_s;
   summary["simulated_time_s"] = s.stats.simulated_time;
   summary["wall_time_s"] = s.wall_time_s;

@@ -19,67 +19,92 @@ using nlohmann::json;
 
 namespace {
 
+// --- the fields of a segment and of random track (one list each: reader, writer, schema) ------
+
+struct SegmentField {
+  FieldDoc doc;
+  double track::Segment::*member;
+  double lo, hi;
+};
+// length in ft in the file, in inside; amplitudes in in
+const SegmentField kSegmentFields[] = {
+    {{"length_ft", "ft", "segment length (required)"}, &track::Segment::length, 1e-3, 1e6},
+    {{"cusp_left_in", "in", "left rail pushed outward at its joints"}, &track::Segment::cusp_left, -6.0, 6.0},
+    {{"cusp_right_in", "in", "right rail pushed outward at its joints"}, &track::Segment::cusp_right, -6.0, 6.0},
+    {{"low_joint_left_in", "in", "left rail's joint depth"}, &track::Segment::low_joint_left, -3.0, 3.0},
+    {{"low_joint_right_in", "in", "right rail's joint depth"}, &track::Segment::low_joint_right, -3.0, 3.0},
+    {{"sine_double_amplitude_in", "in", "sinusoidal alignment peak to peak"}, &track::Segment::sine_double_amplitude,
+     0.0, 12.0},
+};
+double segment_scale(const SegmentField& f) { return f.member == &track::Segment::length ? units::in_per_ft : 1.0; }
+
+template <class V>
+void visit_random(track::RandomSpec& r, V&& v) {
+  v.integer(FieldDoc{"fra_class", "", "FRA track class (1-6) whose spectra give the irregularities (track/random.hpp)"},
+            r.fra_class, 1, 6);
+  v.seed(FieldDoc{"seed", "", "random seed (a whole number >= 0): the same seed gives the same track"}, r.seed);
+  v.number(FieldDoc{"length_ft", "ft", "length generated from the track's start"}, r.length_ft, 1.0, 1e6);
+  v.number(FieldDoc{"scale", "", "multiplies every amplitude"}, r.scale, 0.0, 10.0);
+}
+
 // --- writing ---------------------------------------------------------------------------------
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-json segment_json(const track::Segment& g) {
-  return {{"length_ft", units::in_to_ft(g.length)},  {"cusp_left_in", g.cusp_left},
-          {"cusp_right_in", g.cusp_right},           {"low_joint_left_in", g.low_joint_left},
-          {"low_joint_right_in", g.low_joint_right}, {"sine_double_amplitude_in", g.sine_double_amplitude}};
-}
+struct Writer {
+  json& out;
+  void number(const FieldDoc& f, const double& v, double, double) const { out[f.key] = v; }
+  void number_from(const FieldDoc& f, const double& v, double, double, double) const { out[f.key] = v; }
+  void optional_number(const FieldDoc& f, const std::optional<double>& v, double, double) const {
+    out[f.key] = simcar::optional_number(v);
+  }
+  void integer(const FieldDoc& f, const int& v, int, int) const { out[f.key] = v; }
+  void seed(const FieldDoc& f, const std::uint64_t& v) const { out[f.key] = v; }
+  void text(const FieldDoc& f, const std::string& v) const { out[f.key] = v; }
+  template <class E>
+  void choice(const FieldDoc& f, const E& v) const {
+    out[f.key] = name_of(v);
+  }
+  void segments(const FieldDoc& f, const std::vector<track::Segment>& v) const {
+    json a = json::array();
+    for (const auto& g : v) {
+      json e = json::object();
+      for (const auto& sf : kSegmentFields) e[sf.doc.key] = g.*sf.member / segment_scale(sf);
+      a.push_back(e);
+    }
+    out[f.key] = a;
+  }
+  void random(const FieldDoc& f, const std::optional<track::RandomSpec>& v) const {
+    if (!v) {
+      out[f.key] = nullptr;
+      return;
+    }
+    json e = json::object();
+    track::RandomSpec r = *v;
+    visit_random(r, Writer{e});
+    out[f.key] = e;
+  }
+};
 
-json to_json(const Scenario& s) {
+json to_json(const Scenario& given) {
+  Scenario s = given;  // the visitors take fields by reference
+  json doc = json::object();
+  visit_top_fields(s, Writer{doc});
   json vehicle = json::object();
-  VehicleParams vp = s.vehicle;
-  visit_fields(vp, [&](const char* name, double& v, const char*, double, double) { vehicle[name] = v; });
-  json wr = {{"profile", s.wheel_rail_profile}, {"cone_angle", optional_number(s.cone_angle)}};
-  WheelRailParams wp = s.wheel_rail;
-  visit_fields(wp, [&](const char* name, double& v, const char*, double, double) {
+  visit_fields(s.vehicle, [&](const char* name, double& v, const char*, double, double) { vehicle[name] = v; });
+  json wr = {{"profile", name_of(s.wheel_rail_profile)}, {"cone_angle", optional_number(s.cone_angle)}};
+  visit_fields(s.wheel_rail, [&](const char* name, double& v, const char*, double, double) {
     if (std::string(name) != "cone_angle") wr[name] = v;
   });
-  const TrackScenario& t = s.track;
-  json segments = json::array();
-  for (const auto& g : t.segments) segments.push_back(segment_json(g));
-  json track = {{"curve_deg", t.curve_deg},
-                {"curve_direction", t.curve_direction},
-                {"balance_speed_mph", optional_number(t.balance_speed_mph)},
-                {"superelevation_in", optional_number(t.superelevation_in)},
-                {"elevation_base_in", t.elevation_base_in},
-                {"gauge_min_in", t.gauge_min_in},
-                {"gauge_max_in", t.gauge_max_in},
-                {"crosslevel_cusp_in", t.crosslevel_cusp_in},
-                {"sine_wavelength_ft", t.sine_wavelength_ft},
-                {"sine_double_amplitude_in", t.sine_double_amplitude_in},
-                {"rail_length_ft", t.rail_length_ft},
-                {"joints", t.joints},
-                {"lateral_joint_length_in", t.lateral_joint_length_in},
-                {"vertical_joint_length_in", optional_number(t.vertical_joint_length_in)},
-                {"lead_in_rail_lengths", t.lead_in_rail_lengths},
-                {"perturbed_rail_lengths", t.perturbed_rail_lengths},
-                {"curve_start_ft", optional_number(t.curve_start_ft)},
-                {"spiral_in_ft", t.spiral_in_ft},
-                {"curve_length_ft", optional_number(t.curve_length_ft)},
-                {"spiral_out_ft", t.spiral_out_ft},
-                {"geometry_file", t.geometry_file},
-                {"random", t.random ? json{{"fra_class", t.random->fra_class},
-                                           {"seed", t.random->seed},
-                                           {"length_ft", t.random->length_ft},
-                                           {"scale", t.random->scale}}
-                                    : json(nullptr)},
-                {"segments", segments}};
-  return {{"name", s.name},
-          {"description", s.description},
-          {"speed_mph", s.speed_mph},
-          {"vehicle", vehicle},
-          {"wheel_rail", wr},
-          {"track", track},
-          {"readings", json{{"body_roll_inertia", s.readings.body_roll_inertia}}},
-          {"integrator", s.integrator},
-          {"dt_s", s.dt_s},
-          {"full_relative_tolerance", s.full_relative_tolerance},
-          {"full_absolute_tolerance", s.full_absolute_tolerance},
-          {"run_out_ft", optional_number(s.run_out_ft)}};
+  json track = json::object();
+  visit_fields(s.track, Writer{track});
+  json readings = json::object();
+  visit_fields(s.readings, Writer{readings});
+  doc["vehicle"] = vehicle;
+  doc["wheel_rail"] = wr;
+  doc["track"] = track;
+  doc["readings"] = readings;
+  return doc;
 }
 
 // --- reading ---------------------------------------------------------------------------------
@@ -119,15 +144,6 @@ struct Reader {
       fail(path, "value " + std::to_string(v) + " is outside the allowed range [" + std::to_string(lo) + ", " +
                      std::to_string(hi) + "]");
     return static_cast<int>(v);
-  }
-  std::string choice(const json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
-    std::string list;
-    for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-    if (!j.is_string()) fail(path, "expected one of " + list + ", got " + io::brief(j));
-    const std::string v = j.get<std::string>();
-    for (const char* a : allowed)
-      if (v == a) return v;
-    fail(path, "'" + v + "' is not one of " + list);
   }
   std::string text(const json& j, const std::string& path) const {
     if (!j.is_string()) fail(path, "expected a string, got " + io::brief(j));
@@ -180,110 +196,113 @@ void apply_set(json& doc, const std::string& assignment, const Reader& r) {
   *node = value;
 }
 
-track::Segment read_segment(const json& j, const std::string& p, const Reader& r) {
-  if (!j.is_object()) r.fail(p, "expected an object");
-  static const char* keys[] = {"length_ft",         "cusp_left_in",       "cusp_right_in",
-                               "low_joint_left_in", "low_joint_right_in", "sine_double_amplitude_in"};
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool known = false;
-    for (const char* k : keys) known = known || it.key() == k;
-    if (!known) r.fail(p + "." + it.key(), "unknown key");
+// reads the fields of one group of a document (every key present: the defaults overlaid)
+struct FieldReader {
+  const Reader& r;
+  const json& node;
+  std::string prefix;  // "track." etc.
+  std::string path(const FieldDoc& f) const { return prefix + f.key; }
+  const json& at(const FieldDoc& f) const { return r.at(node, f.key, path(f)); }
+  void number(const FieldDoc& f, double& v, double lo, double hi) const { v = r.number(at(f), path(f), lo, hi, f.unit); }
+  void number_from(const FieldDoc& f, double& v, double lo, double, double hi) const { number(f, v, lo, hi); }
+  void optional_number(const FieldDoc& f, std::optional<double>& v, double lo, double hi) const {
+    v = r.optional(at(f), path(f), lo, hi, f.unit);
   }
-  const auto get = [&](const char* k, double lo, double hi, const char* unit) {
-    return j.contains(k) ? r.number(j.at(k), p + "." + k, lo, hi, unit) : 0.0;
-  };
-  track::Segment g;
-  g.length = units::ft_to_in(r.number(r.at(j, "length_ft", p + ".length_ft"), p + ".length_ft", 1e-3, 1e6, "ft"));
-  g.cusp_left = get("cusp_left_in", -6.0, 6.0, "in");
-  g.cusp_right = get("cusp_right_in", -6.0, 6.0, "in");
-  g.low_joint_left = get("low_joint_left_in", -3.0, 3.0, "in");
-  g.low_joint_right = get("low_joint_right_in", -3.0, 3.0, "in");
-  g.sine_double_amplitude = get("sine_double_amplitude_in", 0.0, 12.0, "in");
-  return g;
+  void integer(const FieldDoc& f, int& v, int lo, int hi) const { v = r.integer(at(f), path(f), lo, hi); }
+  void seed(const FieldDoc& f, std::uint64_t& v) const {
+    if (!at(f).is_number_unsigned()) r.fail(path(f), "expected a whole number >= 0");
+    v = at(f).get<std::uint64_t>();
+  }
+  void text(const FieldDoc& f, std::string& v) const { v = r.text(at(f), path(f)); }
+  template <class E>
+  void choice(const FieldDoc& f, E& v) const {
+    const json& j = at(f);
+    if (!j.is_string()) r.fail(path(f), "expected one of " + choice_list<E>() + ", got " + io::brief(j));
+    const std::string text = j.get<std::string>();
+    for (const auto& c : choices(E{}))
+      if (text == c.name) {
+        v = c.value;
+        return;
+      }
+    r.fail(path(f), "'" + text.substr(0, 80) + "' is not one of " + choice_list<E>());
+  }
+  void segments(const FieldDoc& f, std::vector<track::Segment>& v) const {
+    const json& segs = at(f);
+    if (!segs.is_array()) r.fail(path(f), "expected an array of segments");
+    v.clear();
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const json& j = segs[i];
+      const std::string p = path(f) + "[" + std::to_string(i) + "]";
+      if (!j.is_object()) r.fail(p, "expected an object");
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        bool known = false;
+        for (const auto& sf : kSegmentFields) known = known || it.key() == sf.doc.key;
+        if (!known) r.fail(p + "." + it.key(), "unknown key");
+      }
+      track::Segment g;
+      for (const auto& sf : kSegmentFields) {
+        const std::string fp = p + "." + sf.doc.key;
+        const bool required = sf.member == &track::Segment::length;
+        if (!j.contains(sf.doc.key)) {
+          if (required) r.fail(fp, "missing");
+          continue;
+        }
+        g.*sf.member = segment_scale(sf) * r.number(j.at(sf.doc.key), fp, sf.lo, sf.hi, sf.doc.unit);
+      }
+      v.push_back(g);
+    }
+  }
+  void random(const FieldDoc& f, std::optional<track::RandomSpec>& v) const {
+    const json& rj = at(f);
+    if (rj.is_null()) {
+      v.reset();
+      return;
+    }
+    if (!rj.is_object()) r.fail(path(f), "expected an object {fra_class, seed, length_ft, scale} or null");
+    track::RandomSpec spec;
+    json given = json::object();
+    visit_random(spec, Writer{given});  // the defaults, then what the file gives
+    for (auto it = rj.begin(); it != rj.end(); ++it) {
+      if (!given.contains(it.key())) r.fail(path(f) + "." + it.key(), "unknown key (fra_class, seed, length_ft, scale)");
+      given[it.key()] = *it;
+    }
+    visit_random(spec, FieldReader{r, given, path(f) + "."});
+    v = spec;
+  }
+};
+
+// the checks between fields, after each field has passed its own
+void check_together(const Scenario& s, const Reader& r) {
+  const TrackScenario& ts = s.track;
+  if (!ts.balance_speed_mph && !ts.superelevation_in)
+    r.fail("track.superelevation_in", "give track.superelevation_in or track.balance_speed_mph (both are null)");
+  // App. B.3.7: CR = CR_ref + (gauge - gauge_ref) / 2 must leave the wheelset some play
+  const double cr = s.wheel_rail.semi_clearance(ts.gauge_min_in);
+  if (!(cr > 0.0))
+    r.fail("track.gauge_min_in",
+           "value " + detail::format_number(ts.gauge_min_in) + " in leaves the wheelset no lateral play (semi-clearance " +
+               detail::format_number(cr) + " in); the wheel/rail pair needs a gauge above " +
+               detail::format_number(s.wheel_rail.reference_gauge - 2.0 * s.wheel_rail.semi_clearance_at_reference_gauge) +
+               " in");
 }
 
 Scenario from_json(const json& j, const Reader& r) {
   Scenario s;
-  s.name = r.text(r.at(j, "name", "name"), "name");
-  s.description = r.text(r.at(j, "description", "description"), "description");
-  s.speed_mph = r.number(r.at(j, "speed_mph", "speed_mph"), "speed_mph", 0.1, 150.0, "mph");
+  visit_top_fields(s, FieldReader{r, j, ""});
   const json& v = j.at("vehicle");
   visit_fields(s.vehicle, [&](const char* name, double& field, const char* unit, double lo, double hi) {
     field = r.number(v.at(name), std::string("vehicle.") + name, lo, hi, unit);
   });
   const json& w = j.at("wheel_rail");
-  s.wheel_rail_profile =
-      r.choice(w.at("profile"), "wheel_rail.profile", {"new", "worn_wide_gauge", "worn_standard_gauge"});
+  FieldReader{r, w, "wheel_rail."}.choice(FieldDoc{"profile", "", ""}, s.wheel_rail_profile);
   s.cone_angle = r.optional(w.at("cone_angle"), "wheel_rail.cone_angle", 0.0, 0.5, "rad");
   visit_fields(s.wheel_rail, [&](const char* name, double& field, const char* unit, double lo, double hi) {
     if (std::string(name) != "cone_angle")
       field = r.number(w.at(name), std::string("wheel_rail.") + name, lo, hi, unit);
   });
-  const json& t = j.at("track");
-  TrackScenario& ts = s.track;
-  ts.curve_deg = r.number(t.at("curve_deg"), "track.curve_deg", 0.0, 30.0, "deg");
-  ts.curve_direction = r.choice(t.at("curve_direction"), "track.curve_direction", {"right", "left"});
-  ts.balance_speed_mph = r.optional(t.at("balance_speed_mph"), "track.balance_speed_mph", 0.0, 150.0, "mph");
-  ts.superelevation_in = r.optional(t.at("superelevation_in"), "track.superelevation_in", -10.0, 10.0, "in");
-  if (!ts.balance_speed_mph && !ts.superelevation_in)
-    r.fail("track.superelevation_in", "give track.superelevation_in or track.balance_speed_mph (both are null)");
-  ts.elevation_base_in = r.number(t.at("elevation_base_in"), "track.elevation_base_in", 40.0, 80.0, "in");
-  ts.gauge_min_in = r.number(t.at("gauge_min_in"), "track.gauge_min_in", 54.0, 60.0, "in");
-  ts.gauge_max_in = r.number(t.at("gauge_max_in"), "track.gauge_max_in", ts.gauge_min_in, 60.0, "in");
-  {  // App. B.3.7: CR = CR_ref + (gauge - gauge_ref) / 2 must leave the wheelset some play
-    const double cr = s.wheel_rail.semi_clearance(ts.gauge_min_in);
-    if (!(cr > 0.0))
-      r.fail("track.gauge_min_in", "value " + detail::format_number(ts.gauge_min_in) +
-                                       " in leaves the wheelset no lateral play (semi-clearance " +
-                                       detail::format_number(cr) + " in); the wheel/rail pair needs a gauge above " +
-                                       detail::format_number(s.wheel_rail.reference_gauge -
-                                                             2.0 * s.wheel_rail.semi_clearance_at_reference_gauge) +
-                                       " in");
-  }
-  ts.crosslevel_cusp_in = r.number(t.at("crosslevel_cusp_in"), "track.crosslevel_cusp_in", 0.0, 3.0, "in");
-  ts.sine_wavelength_ft = r.number(t.at("sine_wavelength_ft"), "track.sine_wavelength_ft", 1.0, 1000.0, "ft");
-  ts.sine_double_amplitude_in =
-      r.number(t.at("sine_double_amplitude_in"), "track.sine_double_amplitude_in", 0.0, 12.0, "in");
-  ts.rail_length_ft = r.number(t.at("rail_length_ft"), "track.rail_length_ft", 1.0, 400.0, "ft");
-  ts.joints = r.choice(t.at("joints"), "track.joints", {"staggered", "symmetric"});
-  ts.lateral_joint_length_in =
-      r.number(t.at("lateral_joint_length_in"), "track.lateral_joint_length_in", 1.0, 1e4, "in");
-  ts.vertical_joint_length_in =
-      r.optional(t.at("vertical_joint_length_in"), "track.vertical_joint_length_in", 1.0, 1e4, "in");
-  ts.lead_in_rail_lengths = r.integer(t.at("lead_in_rail_lengths"), "track.lead_in_rail_lengths", 0, 1000);
-  ts.perturbed_rail_lengths = r.integer(t.at("perturbed_rail_lengths"), "track.perturbed_rail_lengths", 0, 100000);
-  ts.curve_start_ft = r.optional(t.at("curve_start_ft"), "track.curve_start_ft", 0.0, 1e7, "ft");
-  ts.spiral_in_ft = r.number(t.at("spiral_in_ft"), "track.spiral_in_ft", 0.0, 1e5, "ft");
-  ts.curve_length_ft = r.optional(t.at("curve_length_ft"), "track.curve_length_ft", 0.0, 1e7, "ft");
-  ts.spiral_out_ft = r.number(t.at("spiral_out_ft"), "track.spiral_out_ft", 0.0, 1e5, "ft");
-  ts.geometry_file = r.text(t.at("geometry_file"), "track.geometry_file");
-  if (!t.at("random").is_null()) {
-    const json& rj = t.at("random");
-    if (!rj.is_object()) r.fail("track.random", "expected an object {fra_class, seed, length_ft, scale} or null");
-    for (auto it = rj.begin(); it != rj.end(); ++it)
-      if (it.key() != "fra_class" && it.key() != "seed" && it.key() != "length_ft" && it.key() != "scale")
-        r.fail("track.random." + it.key(), "unknown key (fra_class, seed, length_ft, scale)");
-    track::RandomSpec rs;
-    if (rj.contains("fra_class")) rs.fra_class = r.integer(rj.at("fra_class"), "track.random.fra_class", 1, 6);
-    if (rj.contains("seed")) {
-      if (!rj.at("seed").is_number_unsigned()) r.fail("track.random.seed", "expected a whole number >= 0");
-      rs.seed = rj.at("seed").get<std::uint64_t>();
-    }
-    if (rj.contains("length_ft")) rs.length_ft = r.number(rj.at("length_ft"), "track.random.length_ft", 1.0, 1e6, "ft");
-    if (rj.contains("scale")) rs.scale = r.number(rj.at("scale"), "track.random.scale", 0.0, 10.0, "");
-    ts.random = rs;
-  }
-  const json& segs = t.at("segments");
-  if (!segs.is_array()) r.fail("track.segments", "expected an array of segments");
-  for (std::size_t i = 0; i < segs.size(); ++i)
-    ts.segments.push_back(read_segment(segs[i], "track.segments[" + std::to_string(i) + "]", r));
-  s.readings.body_roll_inertia =
-      r.choice(j.at("readings").at("body_roll_inertia"), "readings.body_roll_inertia", {"cg", "centerplate"});
-  s.integrator = r.choice(j.at("integrator"), "integrator", {"full", "reduced-lagged", "reduced-newton"});
-  s.dt_s = r.number(j.at("dt_s"), "dt_s", 1e-6, 0.1, "s");
-  s.full_relative_tolerance = r.number(j.at("full_relative_tolerance"), "full_relative_tolerance", 1e-13, 1e-2, "");
-  s.full_absolute_tolerance = r.number(j.at("full_absolute_tolerance"), "full_absolute_tolerance", 1e-15, 1e-2, "");
-  s.run_out_ft = r.optional(j.at("run_out_ft"), "run_out_ft", 0.0, 1e6, "ft");
+  visit_fields(s.track, FieldReader{r, j.at("track"), "track."});
+  visit_fields(s.readings, FieldReader{r, j.at("readings"), "readings."});
+  check_together(s, r);
   return s;
 }
 
@@ -341,7 +360,117 @@ Scenario parse_document(const json& given, const std::string& source, const std:
   return from_json(doc, r);
 }
 
+// --- the schema, from the same lists -----------------------------------------------------------
+
+std::string described(const FieldDoc& f) {
+  return std::string(f.doc) + (f.unit[0] != '\0' ? std::string(" (") + f.unit + ")" : "");
+}
+
+struct SchemaWriter {
+  json& props;
+  void number(const FieldDoc& f, const double& v, double lo, double hi) const {
+    props[f.key] = {{"type", "number"}, {"minimum", lo}, {"maximum", hi}, {"default", v}, {"description", described(f)}};
+  }
+  void number_from(const FieldDoc& f, const double& v, double, double lo_any, double hi) const {
+    number(f, v, lo_any, hi);
+  }
+  void optional_number(const FieldDoc& f, const std::optional<double>& v, double lo, double hi) const {
+    props[f.key] = {{"type", {"number", "null"}},
+                    {"minimum", lo},
+                    {"maximum", hi},
+                    {"default", optional_number_json(v)},
+                    {"description", described(f)}};
+  }
+  void integer(const FieldDoc& f, const int& v, int lo, int hi) const {
+    props[f.key] = {{"type", "integer"}, {"minimum", lo}, {"maximum", hi}, {"default", v}, {"description", described(f)}};
+  }
+  void seed(const FieldDoc& f, const std::uint64_t& v) const {
+    props[f.key] = {{"type", "integer"}, {"minimum", 0}, {"default", v}, {"description", described(f)}};
+  }
+  void text(const FieldDoc& f, const std::string& v) const {
+    props[f.key] = {{"type", "string"}, {"default", v}, {"description", described(f)}};
+  }
+  template <class E>
+  void choice(const FieldDoc& f, const E& v) const {
+    json names = json::array();
+    for (const auto& c : choices(E{})) names.push_back(c.name);
+    props[f.key] = {{"enum", names}, {"default", name_of(v)}, {"description", described(f)}};
+  }
+  void segments(const FieldDoc& f, const std::vector<track::Segment>&) const {
+    json sp = json::object();
+    for (const auto& sf : kSegmentFields)
+      sp[sf.doc.key] = {{"type", "number"}, {"minimum", sf.lo}, {"maximum", sf.hi}, {"description", described(sf.doc)}};
+    props[f.key] = {{"type", "array"},
+                    {"default", json::array()},
+                    {"description", described(f)},
+                    {"items",
+                     {{"type", "object"}, {"additionalProperties", false}, {"required", {"length_ft"}}, {"properties", sp}}}};
+  }
+  void random(const FieldDoc& f, const std::optional<track::RandomSpec>&) const {
+    json rp = json::object();
+    track::RandomSpec r;
+    visit_random(r, SchemaWriter{rp});
+    props[f.key] = {{"type", {"object", "null"}},
+                    {"default", nullptr},
+                    {"description", described(f)},
+                    {"additionalProperties", false},
+                    {"properties", rp}};
+  }
+  static json optional_number_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+};
+
+json group(const json& props, const char* description) {
+  return {{"type", "object"}, {"additionalProperties", false}, {"description", description}, {"properties", props}};
+}
+
+template <class P>
+json params_schema(P p, const char* skip = "") {
+  json props = json::object();
+  visit_fields(p, [&](const char* name, double& v, const char* unit, double lo, double hi) {
+    if (std::string(name) == skip) return;
+    props[name] = {{"type", "number"},
+                   {"minimum", lo},
+                   {"maximum", hi},
+                   {"default", v},
+                   {"description", std::string(name) + (unit[0] != '\0' ? std::string(" (") + unit + ")" : "")}};
+  });
+  return props;
+}
+
 }  // namespace
+
+std::string scenario_schema_text() {
+  Scenario s;
+  json top = json::object();
+  visit_top_fields(s, SchemaWriter{top});
+  json vehicle = params_schema(s.vehicle);
+  json wr = params_schema(s.wheel_rail, "cone_angle");
+  SchemaWriter{wr}.choice(FieldDoc{"profile", "",
+                                   "new AAR 1:20 (alpha 0.05), worn CNA at 57.5 in gauge (0.071), worn at standard "
+                                   "gauge (0.18)"},
+                          s.wheel_rail_profile);
+  SchemaWriter{wr}.optional_number(FieldDoc{"cone_angle", "rad", "alpha; null: the profile's"}, s.cone_angle, 0.0, 0.5);
+  json track = json::object();
+  visit_fields(s.track, SchemaWriter{track});
+  json readings = json::object();
+  visit_fields(s.readings, SchemaWriter{readings});
+  top["vehicle"] = {{"oneOf",
+                     {group(vehicle, "every parameter of the car (App. C.4; docs/vehicle.md)"),
+                      {{"type", "string"}, {"description", "a vehicle file, relative to the scenario"}}}}};
+  top["wheel_rail"] = group(wr, "the wheel/rail pair (§3.3)");
+  top["track"] = group(track, "the track, in the units of the report's tables");
+  top["readings"] = group(readings, "named readings of the report where its text allows more than one");
+  const json schema = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+                       {"title", "simcar scenario"},
+                       {"description",
+                        "One run: the car, the wheel/rail pair, the track, the speed and how to integrate. Every "
+                        "field has a default (the report's sample run); a file gives only what differs. Generated by "
+                        "`simcar schema` from the loader's field lists."},
+                       {"type", "object"},
+                       {"additionalProperties", false},
+                       {"properties", top}};
+  return schema.dump(2) + "\n";
+}
 
 Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<std::string>& sets) {
   // strict: bounded nesting, no duplicate keys, io::brief messages (io/json.hpp)
@@ -370,12 +499,11 @@ Scenario scenario_from_run_json(const std::string& text, const std::string& sour
 
 WheelRailParams resolved_wheel_rail(const Scenario& s) {
   WheelRailParams w = s.wheel_rail;
-  if (s.wheel_rail_profile == "worn_wide_gauge")
-    w.cone_angle = WheelRailParams::worn_wide_gauge().cone_angle;
-  else if (s.wheel_rail_profile == "worn_standard_gauge")
-    w.cone_angle = WheelRailParams::worn_standard_gauge().cone_angle;
-  else
-    w.cone_angle = WheelRailParams::new_wheels().cone_angle;
+  switch (s.wheel_rail_profile) {
+    case WheelProfile::worn_wide_gauge: w.cone_angle = WheelRailParams::worn_wide_gauge().cone_angle; break;
+    case WheelProfile::worn_standard_gauge: w.cone_angle = WheelRailParams::worn_standard_gauge().cone_angle; break;
+    case WheelProfile::new_wheels: w.cone_angle = WheelRailParams::new_wheels().cone_angle; break;
+  }
   if (s.cone_angle) w.cone_angle = *s.cone_angle;
   return w;
 }
@@ -384,7 +512,7 @@ track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp) {
   const TrackScenario& t = s.track;
   track::TrackSpec ts;
   ts.curve_deg = t.curve_deg;
-  ts.direction = t.curve_direction == "left" ? track::CurveDirection::left : track::CurveDirection::right;
+  ts.direction = t.curve_direction;
   ts.elevation_base = t.elevation_base_in;
   ts.superelevation = t.superelevation_in
                           ? *t.superelevation_in
@@ -392,7 +520,7 @@ track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp) {
                                                           t.elevation_base_in, vp.gravity);
   ts.gauge = t.gauge_min_in;
   ts.rail_length = units::ft_to_in(t.rail_length_ft);
-  ts.staggered = t.joints == "staggered";
+  ts.staggered = t.joints == JointLayout::staggered;
   ts.lateral_joint_length = t.lateral_joint_length_in;
   ts.vertical_joint_length = t.vertical_joint_length_in.value_or(t.lateral_joint_length_in);
   ts.sine_wavelength = units::ft_to_in(t.sine_wavelength_ft);

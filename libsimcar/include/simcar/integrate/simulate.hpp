@@ -23,9 +23,11 @@
 ///    the step retried with the trucks' own inertia put back into their equations for that
 ///    step (implicit Euler on m_k q_k''), and the step is counted in `fallback_steps`.
 
+#include <array>
 #include <functional>
 #include <string>
 
+#include "simcar/core/choices.hpp"
 #include "simcar/model/vehicle.hpp"
 #include "simcar/track/geometry.hpp"
 #include "simcar/track/inputs.hpp"
@@ -33,6 +35,12 @@
 namespace simcar::integrate {
 
 enum class Integrator { full, reduced_lagged, reduced_newton };
+/// The names a scenario uses (core/choices.hpp).
+constexpr std::array<Choice<Integrator>, 3> choices(Integrator) {
+  return {{{Integrator::full, "full"},
+           {Integrator::reduced_lagged, "reduced-lagged"},
+           {Integrator::reduced_newton, "reduced-newton"}}};
+}
 
 /// "full", "reduced-lagged", "reduced-newton".
 std::string to_string(Integrator i);

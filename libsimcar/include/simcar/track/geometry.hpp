@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "simcar/core/choices.hpp"
 #include "simcar/core/error.hpp"
 #include "simcar/core/units.hpp"
 #include "simcar/track/jointed.hpp"
@@ -39,6 +40,10 @@
 namespace simcar::track {
 
 enum class CurveDirection { left, right };
+/// The names a scenario uses (core/choices.hpp).
+constexpr std::array<Choice<CurveDirection>, 2> choices(CurveDirection) {
+  return {{{CurveDirection::right, "right"}, {CurveDirection::left, "left"}}};
+}
 
 /// One stretch of track with constant perturbation amplitudes (in).
 struct Segment {

@@ -1,0 +1,89 @@
+// scenario/scenario.hpp's field lists: the reader, the writer and the generated schema come
+// from one list, and the schema in docs/ is the generated one.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "simcar/core/error.hpp"
+#include "simcar/scenario/scenario.hpp"
+
+using namespace simcar;
+using nlohmann::json;
+
+namespace {
+
+// every leaf of the defaults with the schema entry that describes it
+void leaves(const json& value, const json& schema, const std::string& path, std::vector<std::pair<std::string, json>>& out) {
+  if (value.is_object()) {
+    const json& s = schema.contains("oneOf") ? schema.at("oneOf").at(0) : schema;
+    REQUIRE(s.contains("properties"));
+    CHECK(s.at("properties").size() == value.size());  // no field the schema lacks, none it adds
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      INFO(path + it.key());
+      REQUIRE(s.at("properties").contains(it.key()));
+      leaves(*it, s.at("properties").at(it.key()), path + it.key() + ".", out);
+    }
+  } else {
+    out.emplace_back(path.substr(0, path.size() - 1), schema);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("docs/scenario.schema.json is the schema generated from the loader's field lists", "[scenario]") {
+  std::ifstream in(std::string(SIMCAR_SOURCE_DIR) + "/docs/scenario.schema.json");
+  REQUIRE(in);
+  std::stringstream b;
+  b << in.rdbuf();
+  CHECK(b.str() == scenario_schema_text());  // regenerate: simcar schema > docs/scenario.schema.json
+}
+
+TEST_CASE("every field of a scenario has its schema entry, its default and its range as the loader checks them",
+          "[scenario]") {
+  const json defaults = json::parse(to_json_string(Scenario{}));
+  const json schema = json::parse(scenario_schema_text());
+  std::vector<std::pair<std::string, json>> fields;
+  leaves(defaults, schema, "", fields);
+  CHECK(fields.size() > 80);  // 49 vehicle parameters, the wheel/rail pair, the track, the run
+  for (const auto& [path, s] : fields) {
+    INFO(path);
+    CHECK(s.contains("description"));
+    if (path != "vehicle" && s.contains("default")) {
+      // the default the schema states is the one the defaults carry
+      json v = defaults;
+      std::stringstream parts(path);
+      for (std::string k; std::getline(parts, k, '.');) v = v.at(k);
+      CHECK(s.at("default") == v);
+    }
+    if (!s.contains("maximum")) continue;
+    // just above the maximum is refused, naming the field; the maximum itself is accepted
+    // where nothing else depends on it
+    const double hi = s.at("maximum").get<double>();
+    const std::string above = path + "=" + json(hi + std::max(1.0, std::fabs(hi)) * 1e-3).dump();
+    CHECK_THROWS_WITH(load_scenario("", {above}), Catch::Contains(path));
+    if (s.contains("minimum") && s.at("type") == "number") {
+      const double lo = s.at("minimum").get<double>();
+      const std::string below = path + "=" + json(lo - std::max(1.0, std::fabs(lo)) * 1e-3).dump();
+      CHECK_THROWS_WITH(load_scenario("", {below}), Catch::Contains(path));
+    }
+  }
+}
+
+TEST_CASE("names of choices are read once into enums and written back the same", "[scenario]") {
+  const Scenario s = load_scenario("", {"track.joints=symmetric", "wheel_rail.profile=worn_wide_gauge",
+                                        "readings.body_roll_inertia=centerplate", "integrator=full"});
+  CHECK(s.track.joints == JointLayout::symmetric);
+  CHECK(s.wheel_rail_profile == WheelProfile::worn_wide_gauge);
+  CHECK(s.readings.body_roll_inertia == BodyRollInertia::centerplate);
+  CHECK(s.integrator == integrate::Integrator::full);
+  const json j = json::parse(to_json_string(s));
+  CHECK(j.at("track").at("joints") == "symmetric");
+  CHECK(j.at("wheel_rail").at("profile") == "worn_wide_gauge");
+  CHECK(j.at("readings").at("body_roll_inertia") == "centerplate");
+  CHECK(j.at("integrator") == "full");
+  CHECK_THROWS_WITH(load_scenario("", {"track.joints=opposite"}),
+                    Catch::Contains("track.joints") && Catch::Contains("staggered, symmetric"));
+  CHECK(parse_choice<track::CurveDirection>("curve_direction", "left") == track::CurveDirection::left);
+  CHECK(std::string(name_of(WheelProfile::new_wheels)) == "new");
+}
