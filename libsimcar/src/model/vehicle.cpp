@@ -29,9 +29,11 @@ Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double spee
   Model m;
   m.vehicle = vp;
   m.wheel_rail = wp;
-  m.law = wheelrail::make_law(vp, wp);  // validates both
-  m.elements = suspension::make_elements(vp);
+  validate(vp);  // once per model, then derived once: the law and the elements share it
+  validate(wp);
   m.derived = derive(vp);
+  m.law = wheelrail::make_law(vp, wp, m.derived);
+  m.elements = suspension::make_elements(vp, m.derived);
   m.speed = speed_in_s;
   m.nominal_semi_clearance = semi_clearance_in;
   m.truck_x = {vp.truck_semi_spacing, -vp.truck_semi_spacing};

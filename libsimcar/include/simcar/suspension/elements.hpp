@@ -30,9 +30,9 @@ struct Elements {
   double k_tram, tram_clearance, k_tram_2;                         // tramming
 };
 
-inline Elements make_elements(const VehicleParams& p) {
-  validate(p);
-  const DerivedVehicle d = derive(p);
+/// From parameters already validated, with their derived values (model::make_model's path:
+/// one validate and one derive per model).
+inline Elements make_elements(const VehicleParams& p, const DerivedVehicle& d) {
   Elements e{};
   e.k_y = p.lateral_stiffness;
   e.gib_clearance = p.gib_clearance;
@@ -56,6 +56,12 @@ inline Elements make_elements(const VehicleParams& p) {
   e.tram_clearance = p.tram_clearance_angle;
   e.k_tram_2 = p.tram_stiffness_after_clearance;
   return e;
+}
+
+/// Validates the parameters, derives their values, then builds the elements.
+inline Elements make_elements(const VehicleParams& p) {
+  validate(p);
+  return make_elements(p, derive(p));
 }
 
 /// App. B.3.2, Fig. B.3-1: lateral spring F'_y(y_local), lb: K_Y to the gib clearance D_HG,

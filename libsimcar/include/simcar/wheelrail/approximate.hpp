@@ -67,10 +67,9 @@ struct Law {
   double lead_distance;
 };
 
-/// Builds the law's constants; validates both parameter sets first.
-inline Law make_law(const VehicleParams& vp, const WheelRailParams& wp) {
-  validate(vp);
-  validate(wp);
+/// Builds the law's constants from parameters already validated, with the car's derived values
+/// (model::make_model's path: one validate and one derive per model).
+inline Law make_law(const VehicleParams& vp, const WheelRailParams& wp, const DerivedVehicle& derived) {
   Law law{};
   law.alpha_over_r0 = wp.cone_angle / vp.wheel_radius;
   law.half_contact = vp.half_contact_distance;
@@ -79,7 +78,7 @@ inline Law make_law(const VehicleParams& vp, const WheelRailParams& wp) {
   law.f22 = wp.lateral_creep_coefficient;
   law.mu = wp.friction;
   law.k_lead = wp.flange_lead_stiffness;
-  law.v_static = derive(vp).static_wheel_load;
+  law.v_static = derived.static_wheel_load;
   const double delta = units::deg_to_rad(wp.flange_angle_deg);
   law.flange_cap_ratio = flange_force_cap_ratio(wp.friction, delta);
   law.lead_distance = law.flange_cap_ratio * law.v_static / law.k_lead;
@@ -87,6 +86,13 @@ inline Law make_law(const VehicleParams& vp, const WheelRailParams& wp) {
   law.rail_offset = wp.rail_restraint_offset_in;
   law.rail_knee = law.rail_slope > 0.0 ? law.rail_offset / law.rail_slope : 0.0;
   return law;
+}
+
+/// Builds the law's constants; validates both parameter sets first.
+inline Law make_law(const VehicleParams& vp, const WheelRailParams& wp) {
+  validate(vp);
+  validate(wp);
+  return make_law(vp, wp, derive(vp));
 }
 
 /// §3.3.1 tread creepages of a wheelset. `longitudinal` is alpha y / r0 + B psi_dot / v,
