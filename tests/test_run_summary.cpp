@@ -68,3 +68,22 @@ TEST_CASE("channels are named by one list: the enum, the table and the lookup ag
   CHECK_THROWS_WITH(output::channel_from_name("axle9_force", "--channels"),
                     Catch::Contains("--channels") && Catch::Contains("axle9_force"));
 }
+
+TEST_CASE("a derailed run's summary counts the steps and evaluations it took", "[summary]") {
+  // 3.5 in cusps on a 15 deg curve at 25 mph with mu 1.0: the lead outer wheel climbs
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_summary_derailed";
+  fs::remove_all(dir);
+  RunOptions opt;
+  opt.out_dir = dir.string();
+  const RunResult r = run_scenario(load_scenario("", {"track.gauge_max_in=60", "wheel_rail.mu=1.0", "track.curve_deg=15",
+                                                      "speed_mph=25", "track.perturbed_rail_lengths=3"}),
+                                   opt);
+  REQUIRE(r.stats.derailment.occurred);
+  const RunSummary back = read_summary((dir / "summary.json").string());
+  CHECK(back.stats.derailment.occurred);
+  CHECK(back.stats.derailment.axle == 1);
+  CHECK(back.stats.derailment.overlap >= integrate::kDerailedOverlapIn);
+  CHECK(back.stats.steps > 1000);  // about 2.2 s at 0.5 ms
+  CHECK(back.stats.evaluations > back.stats.steps);
+  CHECK(back.stats.simulated_time == Approx(back.stats.derailment.time));
+}
