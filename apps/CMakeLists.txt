@@ -6,7 +6,7 @@ file(READ simcar/report_page.js REPORT_PAGE_JS)
 configure_file(simcar/report_page_js.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/report_page_js.hpp" @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS simcar/report_page.js)
 
-add_executable(simcar_cli simcar/main.cpp simcar/report.cpp)
+add_executable(simcar_cli simcar/main.cpp simcar/report.cpp simcar/envelope_page.cpp)
 set_target_properties(simcar_cli PROPERTIES OUTPUT_NAME simcar)
 target_include_directories(simcar_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 find_package(nlohmann_json 3.2 REQUIRED)

@@ -26,6 +26,7 @@ add_library(simcar
   src/run/run.cpp
   src/run/batch.cpp
   src/run/study.cpp
+  src/run/envelope.cpp
   src/run/expected.cpp
   src/io/json.cpp
   src/contact/profile.cpp

@@ -20,6 +20,7 @@ add_executable(simcar_tests
   test_output.cpp
   test_io.cpp
   test_criteria.cpp
+  test_envelope.cpp
   test_vehicle_file.cpp
   test_contact.cpp
 )
@@ -49,6 +50,11 @@ if(TARGET simcar_cli)
               -DSTUDY=${CMAKE_CURRENT_SOURCE_DIR}/data/quick-study.json
               -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/quick-study -P ${CMAKE_CURRENT_SOURCE_DIR}/run_report_page.cmake)
     set_tests_properties(report.page_in_chromium PROPERTIES TIMEOUT 600)
+    # a tiny envelope (2 speeds x 2 curves x 1 variable, coarse tolerance) and its page
+    add_test(NAME envelope.page_in_chromium
+      COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM}
+              -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/envelope-page -P ${CMAKE_CURRENT_SOURCE_DIR}/run_envelope_page.cmake)
+    set_tests_properties(envelope.page_in_chromium PROPERTIES TIMEOUT 300)
   else()
     message(STATUS "chromium not found: the report page test is not built (bash .ci/test.sh installs it)")
   endif()
@@ -81,6 +87,14 @@ add_test(NAME packaging.find_package
     -DBUILD_TYPE=$<CONFIG>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run.cmake)
 set_tests_properties(packaging.find_package PROPERTIES TIMEOUT 600)
+
+# simcar envelope: bad options exit 2 naming the option (the page test above runs a real one)
+if(TARGET simcar_cli)
+  add_test(NAME app.envelope_bad_speeds COMMAND simcar_cli envelope --speeds 10:90 --out ${CMAKE_CURRENT_BINARY_DIR}/envelope-bad)
+  set_tests_properties(app.envelope_bad_speeds PROPERTIES PASS_REGULAR_EXPRESSION "--speeds.*1 <= A <= B <= 80")
+  add_test(NAME app.envelope_bad_var COMMAND simcar_cli envelope --vars gage --out ${CMAKE_CURRENT_BINARY_DIR}/envelope-bad)
+  set_tests_properties(app.envelope_bad_var PROPERTIES PASS_REGULAR_EXPRESSION "--vars.*gage.*allowed")
+endif()
 
 # simcar modes writes modes.json
 if(TARGET simcar_cli)

@@ -9,6 +9,8 @@
 //   simcar study STUDY.json --out DIR [--jobs N] [--resume]
 //   simcar limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T] [--out DIR]
 //   simcar curve [SCENARIO.json] [--curves ...] [--mu ...] [--gauge ...] [--out DIR]
+//   simcar envelope [SCENARIO.json] [--speeds A:B:STEP] [--curves ...] [--vars ...] [--criteria ...]
+//                     [--tol T] [--jobs N] [--resume] [--out DIR]
 // Exit codes: 0 done, 1 unexpected error, 2 bad input (usage, scenario), 3 the run failed
 // numerically (no result files are left behind), 4 a study finished with failed runs.
 #include <unistd.h>
@@ -26,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "envelope_page.hpp"
 #include "report.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/simcar.hpp"
@@ -47,6 +50,12 @@ int usage(std::FILE* to) {
                "  limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T]\n"
                "      [--set path=value ...] [--out DIR]\n"
                "              the critical value of FIELD for a derailment measure, by bisection\n"
+               "  envelope [SCENARIO.json] [--speeds 10:25:5] [--curves 0,5,10,15]\n"
+               "      [--vars gauge,crosslevel,alignment,sinusoid,sinusoid:W] [--criteria a,b] [--tol T]\n"
+               "      [--set path=value ...] [--jobs N] [--resume] [--out DIR]\n"
+               "              per curvature, the largest value of each track variable at which no\n"
+               "              criterion trips at any speed, against the 49 CFR 213 classes 1-5;\n"
+               "              DIR/envelope.json, envelope.csv, envelope.html (DIR default: out/envelope)\n"
                "  curve [SCENARIO.json] [--curves 3,5,10] [--mu 0.375,0.5] [--gauge 56.5,57.5]\n"
                "      [--set path=value ...] [--out DIR]\n"
                "              steady curving forces per axle, solved as an equilibrium\n"
@@ -477,6 +486,59 @@ int modes(int argc, char** argv) {
   return 0;
 }
 
+// simcar envelope: the safe envelope against the track classes (run/envelope.hpp)
+int envelope(int argc, char** argv) {
+  simcar::EnvelopeSpec spec;
+  spec.speeds_mph = {10, 15, 20, 25};
+  spec.curves_deg = {0, 5, 10, 15};
+  spec.variables = {"gauge", "crosslevel", "alignment", "sinusoid"};
+  spec.criteria = simcar::default_envelope_criteria();
+  simcar::EnvelopeOptions options;
+  std::string out = "out/envelope";
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--speeds") spec.speeds_mph = simcar::parse_speed_range(flag_value(argc, argv, i, "--speeds"));
+    else if (a == "--curves")
+      spec.curves_deg = simcar::parse_number_list(flag_value(argc, argv, i, "--curves"), "--curves", 0, 30, "deg");
+    else if (a == "--vars") spec.variables = simcar::parse_name_list(flag_value(argc, argv, i, "--vars"), "--vars");
+    else if (a == "--criteria")
+      spec.criteria = simcar::parse_name_list(flag_value(argc, argv, i, "--criteria"), "--criteria");
+    else if (a == "--tol") {
+      spec.tol = flag_number(argc, argv, i, "--tol");
+      if (!(spec.tol > 0.0)) throw InputError("--tol", "must be > 0 (in)");
+    } else if (a == "--jobs") {
+      const double n = flag_number(argc, argv, i, "--jobs");
+      if (n != std::floor(n) || n < 1 || n > 1024) throw InputError("--jobs", "must be a whole number 1-1024");
+      options.jobs = static_cast<int>(n);
+    } else if (a == "--resume") options.resume = true;
+    else if (a == "--out") out = flag_value(argc, argv, i, "--out");
+    else if (a == "--set") {
+      const std::string kv = flag_value(argc, argv, i, "--set");
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw InputError("--set", "'" + kv + "' is not of the form dotted.path=value");
+      spec.set.emplace_back(kv.substr(0, eq), simcar::json_value_text(kv.substr(eq + 1)));
+    } else if (a.rfind("--", 0) == 0) throw InputError(a, "unknown option (see simcar --help)");
+    else if (spec.scenario_path.empty()) spec.scenario_path = a;
+    else throw InputError(a, "only one scenario file can be given");
+  }
+  simcar::validate_envelope_spec(spec);
+  options.out_dir = out;
+  const bool tty = isatty(2) != 0;
+  options.progress = [&](int done, int total) {
+    if (tty) std::fprintf(stderr, "\r  %d/%d limit searches   %s", done, total, done == total ? "\n" : "");
+  };
+  std::printf("simcar %s: envelope of %s: %zu speeds x %zu curvatures x %zu variables\n", version_string(),
+              spec.scenario_path.empty() ? "the sample scenario" : spec.scenario_path.c_str(), spec.speeds_mph.size(),
+              spec.curves_deg.size(), spec.variables.size());
+  const simcar::EnvelopeResult r = simcar::run_envelope(spec, options);
+  const std::string json_text = simcar::envelope_json_text(r);
+  simcar::write_envelope(r, out, {{"envelope.html", simcar::envelope_page_html(json_text)}});
+  std::printf("%s", simcar::envelope_csv_text(r).c_str());
+  std::printf("  %d runs, %d searches read back, %d failed; wrote %s/envelope.json, envelope.csv, envelope.html\n",
+              r.runs, r.resumed, r.failed, out.c_str());
+  return r.failed == 0 ? 0 : 4;
+}
+
 // simcar verdicts DIR EXPECTED: the stated results against a study's output (run/expected.hpp)
 int verdicts(int argc, char** argv) {
   if (argc != 4) throw InputError("verdicts", "usage: simcar verdicts STUDY_OUT_DIR EXPECTED.json");
@@ -576,6 +638,7 @@ int main(int argc, char** argv) {
     if (cmd == "study") return study(argc, argv);
     if (cmd == "limit") return limit(argc, argv);
     if (cmd == "curve") return curve(argc, argv);
+    if (cmd == "envelope") return envelope(argc, argv);
     if (cmd == "modes") return modes(argc, argv);
     if (cmd == "verdicts") return verdicts(argc, argv);
     if (cmd == "track-check") return track_check(argc, argv);

@@ -36,6 +36,7 @@
 #include "simcar/output/measures.hpp"
 #include "simcar/scenario/scenario.hpp"
 #include "simcar/run/batch.hpp"
+#include "simcar/run/envelope.hpp"
 #include "simcar/run/expected.hpp"
 #include "simcar/run/run.hpp"
 #include "simcar/run/study.hpp"
