@@ -110,7 +110,7 @@ TEST_CASE("envelope variables set the scenario's fields; alignment moves both ra
   const Scenario base = load_scenario("", {});  // the sample: 5 deg right, cusps 56.5-58.0
   const EnvelopeVariable g = envelope_variable("gauge", base);
   CHECK(g.from == 56.5);
-  CHECK(g.to == 60.0);
+  CHECK(g.to == 59.5);
   const auto sets = envelope_sets(g, 57.25, base);
   REQUIRE(sets.size() == 1);
   CHECK(sets[0].first == "track.gauge_max_in");
@@ -253,7 +253,7 @@ TEST_CASE("envelope: trips at the range's start, safe over the range", "[envelop
   const EnvelopeResult b = run_envelope(spec, o);
   for (const auto& c : b.cells) {
     CHECK(c.searches[0].status == "safe_over_range");
-    CHECK(*c.safe == 60.0);
+    CHECK(*c.safe == 59.5);
     CHECK_FALSE(c.trips);
     CHECK(c.classes[0].verdict == "no_speed");  // class 1 allows 10 mph, the range is 15 mph
     CHECK(c.classes[1].verdict == "keeps");

@@ -533,7 +533,7 @@ int envelope(int argc, char** argv) {
   const simcar::EnvelopeResult r = simcar::run_envelope(spec, options);
   const std::string json_text = simcar::envelope_json_text(r);
   simcar::write_envelope(r, out, {{"envelope.html", simcar::envelope_page_html(json_text)}});
-  std::printf("%s", simcar::envelope_csv_text(r).c_str());
+  std::printf("%s", simcar::envelope_table_text(r).c_str());
   std::printf("  %d runs, %d searches read back, %d failed; wrote %s/envelope.json, envelope.csv, envelope.html\n",
               r.runs, r.resumed, r.failed, out.c_str());
   return r.failed == 0 ? 0 : 4;

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -87,14 +88,14 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     v.description =
         "maximum gauge at the high rail's cusped joints, in (minimum gauge " + num(base.track.gauge_min_in) + " in)";
     v.from = base.track.gauge_min_in;
-    v.to = 60.0;  // the scenario's upper bound of track.gauge_max_in
+    v.to = std::max(59.5, v.from + 0.5);  // the report's search range (§6.1.3: to 59.5 in)
     v.tol = 0.05;
   } else if (name == "crosslevel") {
     // §5.2.3, §6.1.4: staggered low joints of this depth on both rails
     v.field = "track.crosslevel_cusp_in";
     v.description = "depth of the low joints on both rails (crosslevel cusps), in";
     v.from = 0.0;
-    v.to = 3.0;  // the scenario's upper bound
+    v.to = 1.5;  // twice the deepest of §5.5 (0.75 in), which already rolls the car over 5 deg
     v.tol = 0.02;
   } else if (name == "alignment") {
     // both rails displaced together toward the outside of the curve at opposite joints: a
@@ -103,7 +104,7 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     v.description =
         "alignment cusp of both rails together at opposite (symmetric) joints, toward the curve's outside, in";
     v.from = 0.0;
-    v.to = 3.0;
+    v.to = 2.0;  // beyond the gauge cusps the report's curves fail at (§6.1.3: 1.25-1.5 in)
     v.tol = 0.05;
   } else if (name == "sinusoid" || name.rfind("sinusoid:", 0) == 0) {
     // §5.6, §6.1.5: sinusoidal alignment of both rails at constant gauge
@@ -703,6 +704,37 @@ std::string envelope_csv_text(const EnvelopeResult& r) {
     for (char& ch : e)
       if (ch == ',' || ch == '\n' || ch == '"') ch = ' ';
     o << ',' << e << '\n';
+  }
+  return o.str();
+}
+
+std::string envelope_table_text(const EnvelopeResult& r) {
+  std::ostringstream o;
+  const auto f = [](const std::optional<double>& v, int digits) {
+    if (!v) return std::string("-");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, *v);
+    return std::string(buf);
+  };
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-12s %5s %9s %6s  %-34s %s\n", "variable", "curve", "limit, in", "at mph",
+                "tripped by", "class 1-5: allowance verdict margin");
+  o << line;
+  for (const auto& c : r.cells) {
+    const std::string limit = (c.safe && !c.trips ? ">=" : "") + f(c.limit, 3);
+    std::snprintf(line, sizeof line, "  %-12s %5g %9s %6s  %-34s", c.variable.name.c_str(), c.curve_deg, limit.c_str(),
+                  f(c.governing_speed, 1).c_str(), (c.error.empty() ? joined(c.tripped_by, ",") : "FAILED").c_str());
+    o << line;
+    for (const auto& v : c.classes) {
+      const std::string verdict = v.verdict == "keeps"           ? "keeps"
+                                  : v.verdict == "does_not_keep" ? "NOT"
+                                  : v.verdict == "undecided"     ? "undec"
+                                  : v.verdict == "no_speed"      ? "nospd"
+                                                                 : "n/a";
+      o << " | " << f(v.allowance, 3) << ' ' << verdict << ' ' << (v.margin && *v.margin >= 0 ? "+" : "")
+        << f(v.margin, 3);
+    }
+    o << '\n';
   }
   return o.str();
 }

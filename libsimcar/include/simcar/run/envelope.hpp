@@ -169,6 +169,8 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const EnvelopeOptions& opt
 /// envelope.json's text, and the table (envelope.csv: a row per variable and curvature).
 std::string envelope_json_text(const EnvelopeResult& r);
 std::string envelope_csv_text(const EnvelopeResult& r);
+/// A plain table for a terminal: a line per variable and curvature, the classes' verdicts.
+std::string envelope_table_text(const EnvelopeResult& r);
 
 /// Writes DIR/envelope.json, DIR/envelope.csv and any `extra` files (name, content; e.g. the
 /// page) whole: every file is written and synced under a temporary name before any is renamed.
