@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "simcar/core/error.hpp"
@@ -45,6 +46,10 @@ TEST_CASE("class_verdict: keeps, does not keep, undecided, with the margin as li
   CHECK(v.verdict == "keeps");
   CHECK(*v.margin == Approx(2.0));
   CHECK(v.margin_at_least);
+  // the class allowed everything searched (at least 6 in) and the car is safe to 6: undecided
+  CHECK(class_verdict(6.0, std::nullopt, 6.0, true).verdict == "undecided");
+  // ... but a car that trips at 1.2 is not kept by a class that allows at least 6
+  CHECK(class_verdict(1.15, 1.2, 6.0, true).verdict == "does_not_keep");
   // no allowance (the bare track is outside the class)
   CHECK(class_verdict(57.6, 57.65, std::nullopt).verdict == "not_applicable");
 }
@@ -259,15 +264,26 @@ TEST_CASE("envelope: trips at the range's start, safe over the range", "[envelop
     CHECK(c.classes[1].verdict == "keeps");
     CHECK(c.classes[1].margin_at_least);
   }
-  // a probe that throws: the search fails, the others go on, the cell says why
+  // a run that fails numerically above 58 in counts as a trip, named run_failed, with its message
   o.probe = [](const Scenario& s, const std::vector<std::string>&) -> std::vector<std::string> {
-    if (s.track.curve_deg > 0) throw NumericalError("blew up");
+    if (s.track.gauge_max_in > 58.0) throw NumericalError("left the model's range");
+    return {};
+  };
+  const EnvelopeResult d = run_envelope(spec, o);
+  CHECK(d.failed == 0);
+  CHECK(*d.cells[0].safe <= 58.0);
+  CHECK(*d.cells[0].trips > 58.0);
+  CHECK(d.cells[0].tripped_by == std::vector<std::string>{"run_failed"});
+  CHECK(d.cells[0].searches[0].probes[1].note == "left the model's range");  // the probe at 59.5
+  // a probe that throws anything else: the search fails, the others go on, the cell says why
+  o.probe = [](const Scenario& s, const std::vector<std::string>&) -> std::vector<std::string> {
+    if (s.track.curve_deg > 0) throw std::runtime_error("broke");
     return {};
   };
   const EnvelopeResult f = run_envelope(spec, o);
   CHECK(f.failed == 1);
   CHECK(f.cells[0].error.empty());
-  CHECK(f.cells[1].error.find("blew up") != std::string::npos);
+  CHECK(f.cells[1].error.find("broke") != std::string::npos);
   CHECK(f.cells[1].classes[2].verdict == "not_applicable");
 }
 

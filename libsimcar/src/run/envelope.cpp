@@ -90,6 +90,7 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     v.from = base.track.gauge_min_in;
     v.to = std::max(59.5, v.from + 0.5);  // the report's search range (§6.1.3: to 59.5 in)
     v.tol = 0.05;
+    v.allowance_to = 60.0;  // the scenario's upper bound of track.gauge_max_in
   } else if (name == "crosslevel") {
     // §5.2.3, §6.1.4: staggered low joints of this depth on both rails
     v.field = "track.crosslevel_cusp_in";
@@ -97,6 +98,7 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     v.from = 0.0;
     v.to = 1.5;  // twice the deepest of §5.5 (0.75 in), which already rolls the car over 5 deg
     v.tol = 0.02;
+    v.allowance_to = 3.0;  // the scenario's upper bound
   } else if (name == "alignment") {
     // both rails displaced together toward the outside of the curve at opposite joints: a
     // lateral kink of the whole track at constant gauge (track.segments, symmetric joints)
@@ -106,6 +108,7 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     v.from = 0.0;
     v.to = 2.0;  // beyond the gauge cusps the report's curves fail at (§6.1.3: 1.25-1.5 in)
     v.tol = 0.05;
+    v.allowance_to = 6.0;  // the scenario's bound of a segment's cusp
   } else if (name == "sinusoid" || name.rfind("sinusoid:", 0) == 0) {
     // §5.6, §6.1.5: sinusoidal alignment of both rails at constant gauge
     v.field = "track.sine_double_amplitude_in";
@@ -122,6 +125,7 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     v.from = 0.0;
     v.to = 6.0;  // the report's range (0.25-6 in, §5.6)
     v.tol = 0.05;
+    v.allowance_to = 12.0;  // the scenario's upper bound
   } else {
     throw InputError("--vars", "unknown variable '" + name.substr(0, 40) +
                                    "' (allowed: gauge, crosslevel, alignment, sinusoid, sinusoid:W with W the "
@@ -311,7 +315,8 @@ void validate_envelope_spec(const EnvelopeSpec& spec) {
 
 // --- verdicts ---------------------------------------------------------------------------------
 
-ClassVerdict class_verdict(std::optional<double> safe, std::optional<double> trips, std::optional<double> allowance) {
+ClassVerdict class_verdict(std::optional<double> safe, std::optional<double> trips, std::optional<double> allowance,
+                           bool allowance_lower_bound) {
   ClassVerdict c;
   c.allowance = allowance;
   if (!allowance) {
@@ -329,7 +334,7 @@ ClassVerdict class_verdict(std::optional<double> safe, std::optional<double> tri
     limit = *trips;  // it tripped at the range's start
   if (limit) c.margin = *limit - a;
   if (safe && *safe >= a - eps)
-    c.verdict = "keeps";
+    c.verdict = allowance_lower_bound ? "undecided" : "keeps";
   else if (trips && *trips <= a + eps)
     c.verdict = "does_not_keep";
   else
@@ -360,14 +365,15 @@ ClassVerdict class_allowance(const EnvelopeVariable& v, const Scenario& base, in
     c.governing_rule = rules(at_from);
     return c;
   }
-  const auto at_to = exceptions(v.to);
+  const double top = std::max(v.allowance_to, v.to);
+  const auto at_to = exceptions(top);
   if (at_to.empty()) {
-    c.allowance = v.to;
+    c.allowance = top;
     c.allowance_at_range_end = true;
     return c;
   }
   // bisection to 0.001 in: lo passes, hi does not
-  double lo = v.from, hi = v.to;
+  double lo = v.from, hi = top;
   std::vector<track::Exception> at_hi = at_to;
   for (int k = 0; hi - lo > 0.001 && k < 60; ++k) {
     const double mid = 0.5 * (lo + hi);
@@ -399,7 +405,14 @@ EnvelopeSearch search_limit(const EnvelopeVariable& v, double tol, const Scenari
     const Scenario s = with_sets(base, envelope_sets(v, x, base));
     EnvelopeProbe p;
     p.value = x;
-    p.tripped_by = probe_fn(s, criteria);
+    try {
+      p.tripped_by = probe_fn(s, criteria);
+    } catch (const NumericalError& e) {
+      // the car left the model's range (or a step failed): no criterion can be read, and the
+      // value cannot be called safe, so it counts as a trip, named as such (docs/envelope.md)
+      p.tripped_by = {"run_failed"};
+      p.note = e.what();
+    }
     ++runs;
     p.tripped = !p.tripped_by.empty();
     out.probes.push_back(p);
@@ -441,8 +454,10 @@ EnvelopeSearch search_limit(const EnvelopeVariable& v, double tol, const Scenari
 
 json search_json(const EnvelopeSearch& s) {
   json probes = json::array();
-  for (const auto& p : s.probes)
+  for (const auto& p : s.probes) {
     probes.push_back({{"value", p.value}, {"tripped", p.tripped}, {"tripped_by", p.tripped_by}});
+    if (!p.note.empty()) probes.back()["note"] = p.note;
+  }
   json j = {{"curve_deg", s.curve_deg},
             {"speed_mph", s.speed_mph},
             {"variable", s.variable},
@@ -482,7 +497,8 @@ std::optional<EnvelopeSearch> finished_search(const fs::path& file, const json& 
   if (!r.at("trips").is_null()) s.trips = r.at("trips").get<double>();
   s.tripped_by = r.at("tripped_by").get<std::vector<std::string>>();
   for (const json& p : r.at("probes"))
-    s.probes.push_back({p.at("value"), p.at("tripped"), p.at("tripped_by").get<std::vector<std::string>>()});
+    s.probes.push_back(
+        {p.at("value"), p.at("tripped"), p.at("tripped_by").get<std::vector<std::string>>(), p.value("note", "")});
   s.resumed = true;
   return s;
 } catch (const json::exception&) {  // a damaged file: search again
@@ -620,7 +636,7 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const EnvelopeOptions& opt
     for (int c = 1; c <= 5; ++c) {
       ClassVerdict a = class_allowance(cell.variable, base, c);
       const Bracket b = least(cell.searches, a.max_speed_mph);
-      ClassVerdict v = class_verdict(b.safe, b.trips, a.allowance);
+      ClassVerdict v = class_verdict(b.safe, b.trips, a.allowance, a.allowance_at_range_end);
       if (!b.any)
         v.verdict = "no_speed", v.margin.reset();
       else if (b.failed)

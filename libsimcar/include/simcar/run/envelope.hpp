@@ -9,9 +9,10 @@
 /// range's ends (the algorithm of find_limit in study.hpp: both ends probed, then halved until
 /// the bracket is narrower than the tolerance, at most 200 probes); a probe "trips" when any
 /// selected criterion (output/criteria.hpp) or measure (output/measures.hpp) trips, or the car
-/// derails. A cell's limit is the least over the speeds. The class allowance is the largest
-/// value of the variable, alone on the scenario's track at that curvature, that the
-/// part213.hpp check of the class passes (bisection to 0.001 in).
+/// derails; a run that fails numerically counts as a trip ("run_failed": the limit is then at
+/// most where the model stops being valid). A cell's limit is the least over the speeds. The class allowance is the
+/// largest value of the variable, alone on the scenario's track at that curvature, that the part213.hpp check of the
+/// class passes (bisection to 0.001 in).
 
 #include <array>
 #include <functional>
@@ -29,8 +30,11 @@ struct EnvelopeVariable {
   std::string name;   ///< gauge, crosslevel, alignment, sinusoid, sinusoid:W (W: wavelength, ft)
   std::string field;  ///< the scenario field it stands for (for tables; alignment: track.segments)
   std::string description;
-  double from = 0, to = 0;   ///< the search range, in
-  double tol = 0.05;         ///< the bisection's tolerance, in
+  double from = 0, to = 0;  ///< the search range, in
+  double tol = 0.05;        ///< the bisection's tolerance, in
+  /// the class allowances are searched from `from` up to this (the scenario field's largest
+  /// allowed value: the check is cheap, and a class may allow more than the car's range)
+  double allowance_to = 0;
   double wavelength_ft = 0;  ///< sinusoid: the wavelength (0: the scenario's)
 };
 
@@ -85,7 +89,10 @@ std::vector<std::string> run_envelope_probe(const Scenario& s, const std::vector
 struct EnvelopeProbe {
   double value = 0;
   bool tripped = false;
+  /// what tripped; "run_failed" when the run failed numerically (NumericalError: the car left
+  /// the model's small-motion range, or a step did not converge), counted as a trip
   std::vector<std::string> tripped_by;
+  std::string note;  ///< the failed run's message
 };
 
 /// One limit search: a curvature, a variable, a speed.
@@ -108,7 +115,7 @@ struct ClassVerdict {
   int fra_class = 0;
   double max_speed_mph = 0;             ///< 49 CFR 213.9(a)
   std::optional<double> allowance;      ///< the largest value the class allows; none: not even the bare track
-  bool allowance_at_range_end = false;  ///< the class allowed the whole range (allowance = to)
+  bool allowance_at_range_end = false;  ///< the class allowed all searched (allowance = allowance_to)
   std::string governing_rule;           ///< the rule the allowance stops at ("" when at the range end)
   /// "keeps": the car was run at the allowance (or beyond) at every speed the class allows
   /// without a trip; "does_not_keep": it tripped at or below the allowance at such a speed;
@@ -123,7 +130,10 @@ struct ClassVerdict {
 /// The verdict rule (docs/envelope.md) for a limit bracket [safe, trips] (trips: none when
 /// nothing tripped up to the range's end; safe: none when it tripped at the start) against
 /// an allowance. The limit is the bracket's midpoint, or `safe` when nothing tripped.
-ClassVerdict class_verdict(std::optional<double> safe, std::optional<double> trips, std::optional<double> allowance);
+/// `allowance_lower_bound`: the class allowed everything searched, so it allows at least the
+/// allowance; a car safe up to it is then undecided.
+ClassVerdict class_verdict(std::optional<double> safe, std::optional<double> trips, std::optional<double> allowance,
+                           bool allowance_lower_bound = false);
 
 struct EnvelopeCell {
   double curve_deg = 0;
