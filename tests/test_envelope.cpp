@@ -320,3 +320,20 @@ TEST_CASE("envelope --resume: finished searches are read back when their inputs 
   CHECK(j.at("cells")[0].at("classes").size() == 5);
   fs::remove_all(dir);
 }
+
+TEST_CASE("class allowances of staggered low joints: the harmonics footnote and the warp limit", "[envelope]") {
+  // low joints of depth h on both rails, staggered by half a rail: the crosslevel swings from
+  // -h at a left joint to +h at the right joint 19.5 ft on, a difference of 2h between every
+  // pair of joints. Classes 2-5: §213.63(a) footnote 2, 1 1/4 in -> h = 5/8 in. Class 1 (no
+  // harmonics limit): the warp limit of 3 in within 62 ft -> h = 1 1/2 in.
+  const Scenario tangent = load_scenario("", {"track.curve_deg=0"});
+  const EnvelopeVariable x = envelope_variable("crosslevel", tangent);
+  const ClassVerdict c1 = class_allowance(x, tangent, 1);
+  CHECK(c1.allowance.value() == Approx(1.5).margin(0.001));
+  CHECK(c1.governing_rule.find("warp") != std::string::npos);
+  for (int c = 2; c <= 5; ++c) {
+    const ClassVerdict v = class_allowance(x, tangent, c);
+    CHECK(v.allowance.value() == Approx(0.625).margin(0.001));
+    CHECK(v.governing_rule.find("harmonics") != std::string::npos);
+  }
+}
