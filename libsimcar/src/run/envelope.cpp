@@ -372,10 +372,10 @@ ClassVerdict class_allowance(const EnvelopeVariable& v, const Scenario& base, in
     c.allowance_at_range_end = true;
     return c;
   }
-  // bisection to 0.001 in: lo passes, hi does not
+  // bisection to 0.0001 in (far below the regulation's 1/8 in steps): lo passes, hi does not
   double lo = v.from, hi = top;
   std::vector<track::Exception> at_hi = at_to;
-  for (int k = 0; hi - lo > 0.001 && k < 60; ++k) {
+  for (int k = 0; hi - lo > 1e-4 && k < 60; ++k) {
     const double mid = 0.5 * (lo + hi);
     auto ex = exceptions(mid);
     if (ex.empty())

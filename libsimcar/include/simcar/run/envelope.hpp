@@ -12,7 +12,7 @@
 /// derails; a run that fails numerically counts as a trip ("run_failed": the limit is then at
 /// most where the model stops being valid). A cell's limit is the least over the speeds. The class allowance is the
 /// largest value of the variable, alone on the scenario's track at that curvature, that the part213.hpp check of the
-/// class passes (bisection to 0.001 in).
+/// class passes (bisection to 0.0001 in).
 
 #include <array>
 #include <functional>
