@@ -51,10 +51,10 @@ if(TARGET simcar_cli)
               -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/quick-study -P ${CMAKE_CURRENT_SOURCE_DIR}/run_report_page.cmake)
     set_tests_properties(report.page_in_chromium PROPERTIES TIMEOUT 600)
     # a tiny envelope (2 speeds x 2 curves x 1 variable, coarse tolerance) and its page
-    add_test(NAME envelope.page_in_chromium
+    add_test(NAME report.envelope_page_in_chromium
       COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM}
               -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/envelope-page -P ${CMAKE_CURRENT_SOURCE_DIR}/run_envelope_page.cmake)
-    set_tests_properties(envelope.page_in_chromium PROPERTIES TIMEOUT 300)
+    set_tests_properties(report.envelope_page_in_chromium PROPERTIES TIMEOUT 300)
   else()
     message(STATUS "chromium not found: the report page test is not built (bash .ci/test.sh installs it)")
   endif()
