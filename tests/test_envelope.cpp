@@ -104,6 +104,12 @@ TEST_CASE("envelope spec: unknown names and out-of-range values are InputErrors 
   b.curves_deg = {40};
   CHECK_THROWS_WITH(validate_envelope_spec(b), Catch::Contains("--curves"));
   b = s;
+  b.curves_deg = {5, 5};
+  CHECK_THROWS_WITH(validate_envelope_spec(b), Catch::Contains("--curves") && Catch::Contains("named twice"));
+  b = s;
+  b.speeds_mph = {15, 15};
+  CHECK_THROWS_WITH(validate_envelope_spec(b), Catch::Contains("--speeds") && Catch::Contains("named twice"));
+  b = s;
   b.variables = {"gauge", "gauge"};
   CHECK_THROWS_WITH(validate_envelope_spec(b), Catch::Contains("named twice"));
   b = s;

@@ -283,6 +283,15 @@ void validate_envelope_spec(const EnvelopeSpec& spec) {
   if (spec.curves_deg.empty()) throw InputError("--curves", "no curvatures");
   for (double c : spec.curves_deg)
     if (!(c >= 0.0 && c <= 30.0)) throw InputError("--curves", "curvature " + num(c) + " deg is outside 0-30 deg");
+  // each (variable, curvature, speed) names one search file: no value twice
+  for (std::size_t i = 0; i < spec.speeds_mph.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (spec.speeds_mph[i] == spec.speeds_mph[k])
+        throw InputError("--speeds", "speed " + num(spec.speeds_mph[i]) + " mph is named twice");
+  for (std::size_t i = 0; i < spec.curves_deg.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (spec.curves_deg[i] == spec.curves_deg[k])
+        throw InputError("--curves", "curvature " + num(spec.curves_deg[i]) + " deg is named twice");
   if (spec.variables.empty()) throw InputError("--vars", "no variables");
   if (spec.criteria.empty()) throw InputError("--criteria", "no criteria");
   if (!(spec.tol >= 0.0 && spec.tol <= 1.0))
