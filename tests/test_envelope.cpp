@@ -4,6 +4,7 @@
 // over the speeds, the speeds a class allows, resume).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -342,4 +343,26 @@ TEST_CASE("class allowances of staggered low joints: the harmonics footnote and 
     CHECK(v.allowance.value() == Approx(0.625).margin(0.001));
     CHECK(v.governing_rule.find("harmonics") != std::string::npos);
   }
+}
+
+TEST_CASE("class 5 allowance of a sinusoid: the endless sine's mid-offset, or the start's", "[envelope]") {
+  // §213.55(a) class 5 tangent: 3/4 in mid-offset of a 62-ft line. A sine of double amplitude A
+  // and wavelength L: an endless one has the offset (A/2)(1 - cos(2 pi 31/L)); at the start of
+  // the sinusoid, with the line's rear end on the straight lead-in, it is (A/2) max over
+  // theta < 2 pi 31/L of |sin(theta) - sin(theta + 2 pi 31/L)/2|.
+  const double pi = std::acos(-1.0);
+  const Scenario tangent = load_scenario("", {"track.curve_deg=0"});
+  const double k75 = 2 * pi * 31 / 75, k39 = 2 * pi * 31 / 39;
+  const double endless75 = 2 * 0.75 / (1 - std::cos(k75));  // 0.8085 in
+  double start39 = 0;
+  for (int i = 0; i <= 100000; ++i) {
+    const double th = k39 * i / 100000;
+    start39 = std::max(start39, std::fabs(std::sin(th) - 0.5 * std::sin(th + k39)));
+  }
+  CHECK(endless75 == Approx(0.8085).margin(1e-4));
+  CHECK(2 * 0.75 / start39 == Approx(1.5216).margin(1e-4));
+  CHECK(class_allowance(envelope_variable("sinusoid:75", tangent), tangent, 5).allowance.value() ==
+        Approx(endless75).margin(0.002));
+  CHECK(class_allowance(envelope_variable("sinusoid:39", tangent), tangent, 5).allowance.value() ==
+        Approx(2 * 0.75 / start39).margin(0.002));
 }
