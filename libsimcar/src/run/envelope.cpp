@@ -193,14 +193,15 @@ std::vector<std::string> default_envelope_criteria() {
 
 std::vector<std::string> run_envelope_probe(const Scenario& s, const std::vector<std::string>& criteria) {
   const RunResult r = run_scenario(s, {});
-  const json j = json::parse(r.summary_json);
   std::vector<std::string> out;
   for (const auto& name : criteria) {
-    if (j.at("criteria").contains(name)) {
-      if (j.at("criteria").at(name).at("tripped").get<bool>()) out.push_back(name);
-    } else if (j.at("measures").at(name).at("crossed").get<bool>()) {
-      out.push_back(name);
-    }
+    bool tripped = false;
+    for (int k = 0; k < output::kCriteria; ++k)
+      if (name == output::criteria_table()[static_cast<std::size_t>(k)].name)
+        tripped = r.criteria[static_cast<std::size_t>(k)].tripped;
+    for (const auto& m : r.measures)
+      if (name == m.name) tripped = m.crossed;
+    if (tripped) out.push_back(name);
   }
   if (r.stats.derailment.occurred) out.emplace_back("derailed");
   return out;
