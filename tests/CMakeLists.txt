@@ -89,12 +89,12 @@ add_test(NAME packaging.find_package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run.cmake)
 set_tests_properties(packaging.find_package PROPERTIES TIMEOUT 600)
 
-# simcar envelope: bad options exit 2 naming the option (the page test above runs a real one)
+# simcar envelope: bad options exit 2 naming the option, the value and what is allowed (the
+# page test above runs a real envelope)
 if(TARGET simcar_cli)
-  add_test(NAME app.envelope_bad_speeds COMMAND simcar_cli envelope --speeds 10:90 --out ${CMAKE_CURRENT_BINARY_DIR}/envelope-bad)
-  set_tests_properties(app.envelope_bad_speeds PROPERTIES PASS_REGULAR_EXPRESSION "--speeds.*1 <= A <= B <= 80")
-  add_test(NAME app.envelope_bad_var COMMAND simcar_cli envelope --vars gage --out ${CMAKE_CURRENT_BINARY_DIR}/envelope-bad)
-  set_tests_properties(app.envelope_bad_var PROPERTIES PASS_REGULAR_EXPRESSION "--vars.*gage.*allowed")
+  add_test(NAME app.envelope_bad_options
+    COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/envelope-bad
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_envelope_bad.cmake)
 endif()
 
 # simcar modes writes modes.json
