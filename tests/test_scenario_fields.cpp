@@ -1,6 +1,7 @@
 // scenario/scenario.hpp's field lists: the reader, the writer and the generated schema come
 // from one list, and the schema in docs/ is the generated one.
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -86,4 +87,26 @@ TEST_CASE("names of choices are read once into enums and written back the same",
                     Catch::Contains("track.joints") && Catch::Contains("staggered, symmetric"));
   CHECK(parse_choice<track::CurveDirection>("curve_direction", "left") == track::CurveDirection::left);
   CHECK(std::string(name_of(WheelProfile::new_wheels)) == "new");
+}
+
+TEST_CASE("the traps of a new user's scenario: labels, segments beside the layout they replace", "[scenario]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_scenario_traps";
+  fs::create_directories(dir);
+  // a file without name or description is named after itself, not "sample"
+  std::ofstream(dir / "my-curve.json") << R"({"track": {"curve_deg": 3}})";
+  const Scenario s = load_scenario((dir / "my-curve.json").string(), {});
+  CHECK(s.name == "my-curve");
+  CHECK(s.description.empty());
+  CHECK(load_scenario("", {}).name == "sample");  // the default scenario keeps its own
+  // segments replace the analytic layout: giving both in one file (or one --set list) is an error
+  std::ofstream(dir / "both.json") << R"({"track": {"segments": [{"length_ft": 390}], "gauge_max_in": 57.0}})";
+  CHECK_THROWS_WITH(load_scenario((dir / "both.json").string(), {}),
+                    Catch::Contains("track.segments") && Catch::Contains("track.gauge_max_in"));
+  CHECK_THROWS_WITH(load_scenario("", {R"(track.segments=[{"length_ft": 100}])", "track.perturbed_rail_lengths=3"}),
+                    Catch::Contains("track.perturbed_rail_lengths"));
+  // segments on the command line replace a file's layout (documented)
+  std::ofstream(dir / "layout.json") << R"({"track": {"gauge_max_in": 57.0}})";
+  CHECK(load_scenario((dir / "layout.json").string(), {R"(track.segments=[{"length_ft": 100}])"}).track.segments.size() ==
+        1);
 }

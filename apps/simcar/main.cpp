@@ -188,6 +188,11 @@ int run(int argc, char** argv) {
                  projected / 1e9);
   std::printf("simcar %s: %s\n  %s\n", version_string(), s.name.c_str(), s.description.c_str());
   std::printf("  integrator %s, dt %g s\n", name_of(s.integrator), s.dt_s);
+  if (s.track.superelevation_in)
+    std::printf("  %g mph; superelevation %.2f in as given\n", s.speed_mph, *s.track.superelevation_in);
+  else  // the balance speed is its own field: changing speed_mph alone leaves the cant as it was
+    std::printf("  %g mph on track canted for balance at %g mph (track.balance_speed_mph)\n", s.speed_mph,
+                *s.track.balance_speed_mph);
   const simcar::RunResult r = simcar::run_scenario(s, opt);
   std::printf("  simulated %.2f s in %.3f s wall (%ld steps, %ld evaluations)\n", r.stats.simulated_time, r.wall_time_s,
               r.stats.steps, r.stats.evaluations);

@@ -351,9 +351,48 @@ json with_geometry_file(json user, const std::string& source) {
   return user;
 }
 
+// "track.segments" is a whole layout: the analytic fields it replaces may not be given beside it
+// by the same hand (the file, or the --set list); segments set on the command line replace a
+// file's layout (docs/scenario.md)
+const char* const kReplacedBySegments[] = {"gauge_max_in", "crosslevel_cusp_in", "sine_double_amplitude_in",
+                                           "lead_in_rail_lengths", "perturbed_rail_lengths"};
+void check_segments_alone(const json& user, const std::vector<std::string>& sets, const std::string& source) {
+  if (user.is_object() && user.contains("track") && user.at("track").is_object()) {
+    const json& t = user.at("track");
+    if (t.contains("segments") && t.at("segments").is_array() && !t.at("segments").empty())
+      for (const char* k : kReplacedBySegments)
+        if (t.contains(k))
+          throw InputError("track.segments", std::string("an explicit layout replaces the analytic track, so track.") +
+                                                 k + " may not be given beside it (in " + source +
+                                                 "; give the cusps, low joints and sinusoid in each segment)");
+  }
+  bool segments = false;
+  std::string other;
+  for (const auto& a : sets) {
+    const std::string path = a.substr(0, a.find('='));
+    if (path == "track.segments") segments = true;
+    for (const char* k : kReplacedBySegments)
+      if (path == std::string("track.") + k) other = path;
+  }
+  if (segments && !other.empty())
+    throw InputError("--set track.segments", "an explicit layout replaces the analytic track, so " + other +
+                                                 " may not be set beside it");
+}
+
+// a file without a name is named after itself (not the sample's "sample"); without a
+// description it has none
+json with_own_labels(json user, const std::string& source) {
+  std::error_code ec;
+  if (!user.is_object() || !std::filesystem::is_regular_file(source, ec)) return user;
+  if (!user.contains("name")) user["name"] = std::filesystem::path(source).stem().string();
+  if (!user.contains("description")) user["description"] = "";
+  return user;
+}
+
 Scenario parse_document(const json& given, const std::string& source, const std::vector<std::string>& sets) {
   const Reader r{source};
-  const json user = with_geometry_file(with_vehicle_file(given, source), source);
+  check_segments_alone(given, sets, source);
+  const json user = with_geometry_file(with_vehicle_file(with_own_labels(given, source), source), source);
   json doc = to_json(Scenario{});
   overlay(doc, user, "", r);
   for (const auto& a : sets) apply_set(doc, a, Reader{"--set " + a});
