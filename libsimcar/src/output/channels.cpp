@@ -26,7 +26,7 @@ Channel channel_from_name(const std::string& name, const std::string& field) {
   const auto& table = channel_table();
   for (int k = 0; k < kChannels; ++k)
     if (name == table[static_cast<std::size_t>(k)].name) return static_cast<Channel>(k);
-  throw InputError(field, "'" + name.substr(0, 80) + "' is not a channel name (docs/vehicle.md lists them)");
+  throw InputError(field, "'" + name.substr(0, 80) + "' is not a channel name (docs/channels.md lists them; simcar channels prints them)");
 }
 
 DropDistance drop_distance(const model::Data& d, int axle) {
