@@ -38,6 +38,9 @@ catch_discover_tests(simcar_tests)
 # smoke runs of the programs a user starts first
 if(TARGET simcar_cli)
   add_test(NAME app.check COMMAND simcar_cli check)
+  add_test(NAME docs.parameters_generated COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DARGS=parameters
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parameters.md -DDOC=${PROJECT_SOURCE_DIR}/docs/parameters.md
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_generated_doc.cmake)
   add_test(NAME docs.channels_generated COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DARGS=channels
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/channels.md -DDOC=${PROJECT_SOURCE_DIR}/docs/channels.md
            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_generated_doc.cmake)

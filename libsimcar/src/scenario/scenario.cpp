@@ -465,13 +465,9 @@ json group(const json& props, const char* description) {
 template <class P>
 json params_schema(P p, const char* skip = "") {
   json props = json::object();
-  visit_fields(p, [&](const char* name, double& v, const char* unit, double lo, double hi) {
+  visit_fields(p, [&](const char* name, double& v, const char*, double lo, double hi, const char* doc) {
     if (std::string(name) == skip) return;
-    props[name] = {{"type", "number"},
-                   {"minimum", lo},
-                   {"maximum", hi},
-                   {"default", v},
-                   {"description", std::string(name) + (unit[0] != '\0' ? std::string(" (") + unit + ")" : "")}};
+    props[name] = {{"type", "number"}, {"minimum", lo}, {"maximum", hi}, {"default", v}, {"description", doc}};
   });
   return props;
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace simcar {
 
@@ -67,6 +68,18 @@ inline void require_non_negative(const std::string& field, double value, const s
   const std::string u = unit.empty() ? "" : " " + unit;
   throw InputError(field, "value " + detail::format_number(value) + u + " must be a finite number >= 0");
 }
+
+namespace detail {
+/// A parameter list's visit_fields calls its visitor through this: a visitor that takes six
+/// arguments also gets the field's description, one that takes five does not need it.
+template <class V>
+void visit_call(V& v, const char* name, double& field, const char* unit, double lo, double hi, const char* doc) {
+  if constexpr (std::is_invocable_v<V&, const char*, double&, const char*, double, double, const char*>)
+    v(name, field, unit, lo, hi, doc);
+  else
+    v(name, field, unit, lo, hi);
+}
+}  // namespace detail
 
 /// Checks every field of a parameter struct against the bounds its visit_fields gives;
 /// InputError names the field as prefix + name.

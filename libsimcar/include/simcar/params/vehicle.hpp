@@ -81,61 +81,64 @@ struct VehicleParams {
   double axle_spread() const { return 2.0 * (truck_semi_spacing + half_wheelbase); }
 };
 
-/// Calls `v(name, field, unit, lo, hi)` for every parameter, in declaration order. The single
+/// Calls `v(name, field, unit, lo, hi[, description])` for every parameter, in declaration order. The single
 /// list that JSON input/output, validation and documentation all use (STYLE: one visit
 /// function per config struct). `lo`/`hi` bound what the model accepts.
 template <class Visitor>
 void visit_fields(VehicleParams& p, Visitor&& v) {
+  const auto f = [&](const char* name, double& x, const char* unit, double lo, double hi, const char* doc) {
+    detail::visit_call(v, name, x, unit, lo, hi, doc);
+  };
   constexpr double big = 1e12;
-  v("body_mass", p.body_mass, "lb s^2/in", 1e-3, big);
-  v("body_twist_modal_inertia", p.body_twist_modal_inertia, "lb in s^2", 1e-3, big);
-  v("body_vertical_bending_modal_mass", p.body_vertical_bending_modal_mass, "lb s^2/in", 1e-3, big);
-  v("body_lateral_bending_modal_mass", p.body_lateral_bending_modal_mass, "lb s^2/in", 1e-3, big);
-  v("bolster_mass", p.bolster_mass, "lb s^2/in", 1e-3, big);
-  v("sideframe_mass", p.sideframe_mass, "lb s^2/in", 1e-3, big);
-  v("wheelset_mass", p.wheelset_mass, "lb s^2/in", 1e-3, big);
-  v("body_roll_inertia", p.body_roll_inertia, "lb in s^2", 1e-3, big);
-  v("body_pitch_inertia", p.body_pitch_inertia, "lb in s^2", 1e-3, big);
-  v("body_yaw_inertia", p.body_yaw_inertia, "lb in s^2", 1e-3, big);
-  v("bolster_roll_inertia", p.bolster_roll_inertia, "lb in s^2", 1e-3, big);
-  v("bolster_yaw_inertia", p.bolster_yaw_inertia, "lb in s^2", 1e-3, big);
-  v("sideframe_yaw_inertia", p.sideframe_yaw_inertia, "lb in s^2", 1e-3, big);
-  v("wheelset_yaw_inertia", p.wheelset_yaw_inertia, "lb in s^2", 1e-3, big);
-  v("lateral_stiffness", p.lateral_stiffness, "lb/in", 1e-3, big);
-  v("lateral_stiffness_on_gib", p.lateral_stiffness_on_gib, "lb/in", 1e-3, big);
-  v("vertical_stiffness", p.vertical_stiffness, "lb/in", 1e-3, big);
-  v("vertical_stiffness_solid", p.vertical_stiffness_solid, "lb/in", 1e-3, big);
-  v("roll_contact_stiffness", p.roll_contact_stiffness, "lb in/rad", 1e-3, big);
-  v("tram_stiffness", p.tram_stiffness, "lb in/rad", 1e-3, big);
-  v("tram_stiffness_after_clearance", p.tram_stiffness_after_clearance, "lb in/rad", 1e-3, big);
-  v("lateral_damping", p.lateral_damping, "lb s/in", 0.0, big);
-  v("snubber_slope", p.snubber_slope, "lb s/in", 1e-3, big);
-  v("snubber_friction_up", p.snubber_friction_up, "lb", 0.0, big);
-  v("snubber_friction_down", p.snubber_friction_down, "lb", 0.0, big);
-  v("centerplate_friction_moment", p.centerplate_friction_moment, "lb in", 0.0, big);
-  v("centerplate_free_rate", p.centerplate_free_rate, "rad/s", 1e-9, 10.0);
-  v("truck_semi_spacing", p.truck_semi_spacing, "in", 1.0, 2000.0);
-  v("cg_height_above_centerplate", p.cg_height_above_centerplate, "in", 0.0, 300.0);
-  v("half_wheelbase", p.half_wheelbase, "in", 1.0, 200.0);
-  v("half_contact_distance", p.half_contact_distance, "in", 10.0, 60.0);
-  v("spring_group_semi_spacing", p.spring_group_semi_spacing, "in", 1.0, 100.0);
-  v("bolster_height", p.bolster_height, "in", 0.0, 100.0);
-  v("gib_clearance", p.gib_clearance, "in", 0.0, 10.0);
-  v("wheel_radius", p.wheel_radius, "in", 5.0, 40.0);
-  v("sidebearer_semi_spacing", p.sidebearer_semi_spacing, "in", 1.0, 100.0);
-  v("sidebearer_clearance", p.sidebearer_clearance, "in", 0.0, 10.0);
-  v("centerplate_radius", p.centerplate_radius, "in", 0.1, 50.0);
-  v("spring_travel_to_solid", p.spring_travel_to_solid, "in", 0.0, 20.0);
-  v("spring_static_deflection", p.spring_static_deflection, "in", 1e-3, 20.0);
-  v("twist_frequency", p.twist_frequency, "rad/s", 1e-3, 1e4);
-  v("vertical_bending_frequency", p.vertical_bending_frequency, "rad/s", 1e-3, 1e4);
-  v("lateral_bending_frequency", p.lateral_bending_frequency, "rad/s", 1e-3, 1e4);
-  v("twist_mode_at_truck", p.twist_mode_at_truck, "", -10.0, 10.0);
-  v("vertical_bending_mode_at_truck", p.vertical_bending_mode_at_truck, "", -10.0, 10.0);
-  v("lateral_bending_mode_at_truck", p.lateral_bending_mode_at_truck, "", -10.0, 10.0);
-  v("lateral_bending_slope_at_truck", p.lateral_bending_slope_at_truck, "1/in", -1.0, 1.0);
-  v("tram_clearance_angle", p.tram_clearance_angle, "rad", 0.0, 1.0);
-  v("gravity", p.gravity, "in/s^2", 1.0, 1000.0);
+  f("body_mass", p.body_mass, "lb s^2/in", 1e-3, big, "M_C, lb s^2/in (body with lading)");
+  f("body_twist_modal_inertia", p.body_twist_modal_inertia, "lb in s^2", 1e-3, big, "M_XC, lb in s^2 (= 0.5 I_XC, C.4 note 1)");
+  f("body_vertical_bending_modal_mass", p.body_vertical_bending_modal_mass, "lb s^2/in", 1e-3, big, "M_YC, lb s^2/in (= 0.509 M_C)");
+  f("body_lateral_bending_modal_mass", p.body_lateral_bending_modal_mass, "lb s^2/in", 1e-3, big, "M_ZC, lb s^2/in (= 0.509 M_C)");
+  f("bolster_mass", p.bolster_mass, "lb s^2/in", 1e-3, big, "M_B, lb s^2/in, per truck");
+  f("sideframe_mass", p.sideframe_mass, "lb s^2/in", 1e-3, big, "M_S, lb s^2/in, each of two per truck");
+  f("wheelset_mass", p.wheelset_mass, "lb s^2/in", 1e-3, big, "M_W, lb s^2/in, each of two per truck");
+  f("body_roll_inertia", p.body_roll_inertia, "lb in s^2", 1e-3, big, "I_XC, lb in s^2");
+  f("body_pitch_inertia", p.body_pitch_inertia, "lb in s^2", 1e-3, big, "I_YC, lb in s^2");
+  f("body_yaw_inertia", p.body_yaw_inertia, "lb in s^2", 1e-3, big, "I_ZC, lb in s^2");
+  f("bolster_roll_inertia", p.bolster_roll_inertia, "lb in s^2", 1e-3, big, "I_BX, lb in s^2");
+  f("bolster_yaw_inertia", p.bolster_yaw_inertia, "lb in s^2", 1e-3, big, "I_BZ, lb in s^2");
+  f("sideframe_yaw_inertia", p.sideframe_yaw_inertia, "lb in s^2", 1e-3, big, "I_S, lb in s^2, each sideframe");
+  f("wheelset_yaw_inertia", p.wheelset_yaw_inertia, "lb in s^2", 1e-3, big, "I_W, lb in s^2, each wheelset");
+  f("lateral_stiffness", p.lateral_stiffness, "lb/in", 1e-3, big, "K_Y, lb/in, within the gib clearance");
+  f("lateral_stiffness_on_gib", p.lateral_stiffness_on_gib, "lb/in", 1e-3, big, "K_2Y, lb/in, after the gib clearance");
+  f("vertical_stiffness", p.vertical_stiffness, "lb/in", 1e-3, big, "K_Z, lb/in per truck (K_Z/2 per side)");
+  f("vertical_stiffness_solid", p.vertical_stiffness_solid, "lb/in", 1e-3, big, "K_2Z, lb/in per truck, springs solid");
+  f("roll_contact_stiffness", p.roll_contact_stiffness, "lb in/rad", 1e-3, big, "K_XXR, lb in/rad, body/bolster contact");
+  f("tram_stiffness", p.tram_stiffness, "lb in/rad", 1e-3, big, "K_ZT, lb in/rad");
+  f("tram_stiffness_after_clearance", p.tram_stiffness_after_clearance, "lb in/rad", 1e-3, big, "K_ZZNT, lb in/rad (= 10 K_ZT)");
+  f("lateral_damping", p.lateral_damping, "lb s/in", 0.0, big, "B_Y, lb s/in (C.4 note 2)");
+  f("snubber_slope", p.snubber_slope, "lb s/in", 1e-3, big, "B_Z, lb s/in per truck (B_Z/2 per side)");
+  f("snubber_friction_up", p.snubber_friction_up, "lb", 0.0, big, "FSNU, lb each side (extension)");
+  f("snubber_friction_down", p.snubber_friction_down, "lb", 0.0, big, "FSND, lb each side (compression)");
+  f("centerplate_friction_moment", p.centerplate_friction_moment, "lb in", 0.0, big, "T_CP, lb in");
+  f("centerplate_free_rate", p.centerplate_free_rate, "rad/s", 1e-9, 10.0, "D_CP (Delta_CP), rad/s");
+  f("truck_semi_spacing", p.truck_semi_spacing, "in", 1.0, 2000.0, "L_T, in (truck centers 2 L_T apart)");
+  f("cg_height_above_centerplate", p.cg_height_above_centerplate, "in", 0.0, 300.0, "H_T, in");
+  f("half_wheelbase", p.half_wheelbase, "in", 1.0, 200.0, "A, in");
+  f("half_contact_distance", p.half_contact_distance, "in", 10.0, 60.0, "B, in, lateral half distance of contacts");
+  f("spring_group_semi_spacing", p.spring_group_semi_spacing, "in", 1.0, 100.0, "W_SG, in");
+  f("bolster_height", p.bolster_height, "in", 0.0, 100.0, "H_SG, in, truck roll lever of the bolster");
+  f("gib_clearance", p.gib_clearance, "in", 0.0, 10.0, "D_HG (Delta_hg), in");
+  f("wheel_radius", p.wheel_radius, "in", 5.0, 40.0, "R_0, in, mean rolling radius");
+  f("sidebearer_semi_spacing", p.sidebearer_semi_spacing, "in", 1.0, 100.0, "L_SB, in");
+  f("sidebearer_clearance", p.sidebearer_clearance, "in", 0.0, 10.0, "CL_SB, in");
+  f("centerplate_radius", p.centerplate_radius, "in", 0.1, 50.0, "R_CP, in");
+  f("spring_travel_to_solid", p.spring_travel_to_solid, "in", 0.0, 20.0, "COMSG, in, compression from static");
+  f("spring_static_deflection", p.spring_static_deflection, "in", 1e-3, 20.0, "EXT_SG, in, extension to free length");
+  f("twist_frequency", p.twist_frequency, "rad/s", 1e-3, 1e4, "Omega_x, rad/s");
+  f("vertical_bending_frequency", p.vertical_bending_frequency, "rad/s", 1e-3, 1e4, "Omega_y, rad/s");
+  f("lateral_bending_frequency", p.lateral_bending_frequency, "rad/s", 1e-3, 1e4, "Omega_z, rad/s");
+  f("twist_mode_at_truck", p.twist_mode_at_truck, "", -10.0, 10.0, "Gamma_x");
+  f("vertical_bending_mode_at_truck", p.vertical_bending_mode_at_truck, "", -10.0, 10.0, "Gamma_y");
+  f("lateral_bending_mode_at_truck", p.lateral_bending_mode_at_truck, "", -10.0, 10.0, "Gamma_z");
+  f("lateral_bending_slope_at_truck", p.lateral_bending_slope_at_truck, "1/in", -1.0, 1.0, "Gamma'_z, 1/in");
+  f("tram_clearance_angle", p.tram_clearance_angle, "rad", 0.0, 1.0, "Psi_NT, rad");
+  f("gravity", p.gravity, "in/s^2", 1.0, 1000.0, "g, in/s^2");
 }
 
 /// Checks every field against the bounds of visit_fields and the relations the elements need

@@ -64,19 +64,22 @@ inline WheelRailParams creep_coefficients_at(WheelRailParams w, double v_static_
   return w;
 }
 
-/// Calls `v(name, field, unit, lo, hi)` for every wheel/rail parameter.
+/// Calls `v(name, field, unit, lo, hi[, description])` for every wheel/rail parameter.
 template <class Visitor>
 void visit_fields(WheelRailParams& p, Visitor&& v) {
-  v("cone_angle", p.cone_angle, "rad", 0.0, 0.5);
-  v("longitudinal_creep_coefficient", p.longitudinal_creep_coefficient, "lb", 1.0, 1e9);
-  v("lateral_creep_coefficient", p.lateral_creep_coefficient, "lb", 1.0, 1e9);
-  v("mu", p.friction, "", 1e-3, 1.5);
-  v("flange_angle_deg", p.flange_angle_deg, "deg", 45.0, 85.0);
-  v("flange_lead_stiffness", p.flange_lead_stiffness, "lb/in", 1.0, 1e12);
-  v("semi_clearance_at_reference_gauge", p.semi_clearance_at_reference_gauge, "in", 0.0, 3.0);
-  v("reference_gauge", p.reference_gauge, "in", 50.0, 70.0);
-  v("rail_restraint_slope_in_per_kip", p.rail_restraint_slope_in_per_kip, "in/kip", 0.0, 1.0);
-  v("rail_restraint_offset_in", p.rail_restraint_offset_in, "in", 0.0, 5.0);
+  const auto f = [&](const char* name, double& x, const char* unit, double lo, double hi, const char* doc) {
+    detail::visit_call(v, name, x, unit, lo, hi, doc);
+  };
+  f("cone_angle", p.cone_angle, "rad", 0.0, 0.5, "alpha, rad: tread cone semi-angle (effective conicity)");
+  f("longitudinal_creep_coefficient", p.longitudinal_creep_coefficient, "lb", 1.0, 1e9, "F11, lb (at V_static)");
+  f("lateral_creep_coefficient", p.lateral_creep_coefficient, "lb", 1.0, 1e9, "F22, lb (at V_static; scales as R^(2/3))");
+  f("mu", p.friction, "", 1e-3, 1.5, "mu, tread friction coefficient");
+  f("flange_angle_deg", p.flange_angle_deg, "deg", 45.0, 85.0, "delta, deg: maximum flange angle");
+  f("flange_lead_stiffness", p.flange_lead_stiffness, "lb/in", 1.0, 1e12, "K_LEAD, lb/in: slope of the flange force (Fig. 3.3-1)");
+  f("semi_clearance_at_reference_gauge", p.semi_clearance_at_reference_gauge, "in", 0.0, 3.0, "CR at the reference gauge, in: lateral play of a centred wheelset to flange contact.");
+  f("reference_gauge", p.reference_gauge, "in", 50.0, 70.0, "in: the gauge at which CR = semi_clearance_at_reference_gauge");
+  f("rail_restraint_slope_in_per_kip", p.rail_restraint_slope_in_per_kip, "in/kip", 0.0, 1.0, "Rails that yield (§2.4.3, Fig. 2.4-6), in the dynamics: a lateral compliance of the flanged rail's head in series with the flange contact, delta = max(0, slope L - offset) (L in kips). 0 (the default): rigid rails, as SIMCAR ran; the report's restraint curve is 0.067 in/kip and 0.57 in, and the drop measures then count only what the dynamics have not already.");
+  f("rail_restraint_offset_in", p.rail_restraint_offset_in, "in", 0.0, 5.0, "the offset of that line, in");
 }
 
 /// Throws InputError ("wheel_rail.<name>") for a field outside its bounds. The flange angle
