@@ -3,6 +3,9 @@
 // full model's cost climbs as speed falls and state reduction's does not), and the
 // throughput of a batch of runs on 1 and 2 threads.
 //
+// The default run (BM_SampleRunDefault, BM_Speed/default) is the scenario's own settings: the
+// adaptive reduced-newton at its default tolerance.
+//
 // Matched accuracy: each integrator at the largest step (loosest tolerance) that keeps the
 // sample run's peak lead outer wheel lateral force within 1 % of its model's reference. The
 // two models differ physically (docs/vehicle.md: truck inertia at the flange strikes), so each
@@ -95,7 +98,9 @@ const Matched& matched() {
   return m;
 }
 
+// "default": the scenario's own settings (the adaptive reduced-newton at its default tolerance)
 simcar::Scenario at_matched(simcar::Scenario s, const std::string& integrator) {
+  if (integrator == "default") return s;
   const Matched& m = matched();
   s.integrator = integrator;
   if (integrator == "reduced-newton") s.dt_s = m.newton_dt;
@@ -179,15 +184,24 @@ BENCHMARK_CAPTURE(BM_IntegratorStep, full, "full")->Unit(benchmark::kMicrosecond
 void whole_run(benchmark::State& state, const simcar::Scenario& s) {
   double simulated = 0;
   double peak_force = 0;
+  integrate::RunStats st;
   for (auto _ : state) {
     const simcar::RunResult r = simcar::run_scenario(s, {});
     simulated += r.stats.simulated_time;
     peak_force = r.peak_axle1_left_force_lbf;
+    st = r.stats;
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
-  state.counters["dt_ms"] = 1e3 * s.dt_s;
+  state.counters["dt_ms"] = 1e3 * s.dt_s;  // 0: the adaptive step
   state.counters["peak_lb"] = peak_force;
+  state.counters["steps"] = static_cast<double>(st.steps);
+  state.counters["evaluations"] = static_cast<double>(st.evaluations);
+  state.counters["jacobians"] = static_cast<double>(st.jacobians);
 }
+
+// the default run: `simcar run` with no arguments (the adaptive reduced-newton), in-process
+void BM_SampleRunDefault(benchmark::State& state) { whole_run(state, sample()); }
+BENCHMARK(BM_SampleRunDefault)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_SampleRunMatched(benchmark::State& state, const char* integrator) {
   whole_run(state, at_matched(sample(), integrator));
@@ -204,6 +218,15 @@ void BM_Speed(benchmark::State& state, const char* integrator) {
   s.track.curve_deg = 3.0;
   whole_run(state, at_matched(s, integrator));
 }
+BENCHMARK_CAPTURE(BM_Speed, default, "default")
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(15)
+    ->Arg(25)
+    ->Arg(40)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_Speed, reduced_newton, "reduced-newton")
     ->Arg(5)
     ->Arg(10)

@@ -16,6 +16,7 @@ add_executable(simcar_tests
   test_vehicle.cpp
   test_modes.cpp
   test_report_verdicts.cpp
+  test_integrate.cpp
   test_report_parameters.cpp
   test_output.cpp
   test_io.cpp

@@ -4,8 +4,11 @@
 #include <Eigen/Dense>
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
+#include <algorithm>
+#include <memory>
 #include <cmath>
 #include <limits>
+#include <vector>
 #include <string>
 
 #include "simcar/core/error.hpp"
@@ -106,8 +109,9 @@ void require_small_motion(const Course& c, double t, const model::Data& d) {
     const double psi = d.local[model::axle_yaw_connection(i)];
     if (std::fabs(psi) > kSmallMotionYawRad)
       fail(c, t,
-           "axle " + std::to_string(i + 1) + " yaw relative to the track = " +
-               detail::format_number(units::rad_to_deg(psi)) + " deg is outside the model's small-motion range (|yaw| <= " +
+           "axle " + std::to_string(i + 1) +
+               " yaw relative to the track = " + detail::format_number(units::rad_to_deg(psi)) +
+               " deg is outside the model's small-motion range (|yaw| <= " +
                detail::format_number(units::rad_to_deg(kSmallMotionYawRad)) +
                " deg) before any flange climbed the rail: the run diverged");
   }
@@ -140,6 +144,13 @@ struct Emitter {
   }
 };
 
+// GCC 12 reports odeint's copies of its (resized on first use) work vectors as uninitialised,
+// depending on inlining: a false positive in Boost/Eigen, silenced here only
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 RunStats run_full(const model::Model& m, const Course& course, const Settings& s, double duration, State x,
                   Emitter& emit, RunStats& st) {
   namespace odeint = boost::numeric::odeint;
@@ -156,6 +167,9 @@ RunStats run_full(const model::Model& m, const Course& course, const Settings& s
   st.simulated_time = duration;
   return st;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // the reduced model's x_1 rates: body q', body q'', truck q' (= x_2)
 State reduced_rates(const model::Model& m, const State& x, const InputVector& u, model::Data& d) {
@@ -205,7 +219,7 @@ RunStats run_reduced_lagged(const model::Model& m, const Course& course, const S
 // truck displacements, the algebraic truck equations at the end of the step (see theta_).
 class NewtonStepper {
  public:
-  NewtonStepper(const model::Model& m, double dt) : m_(m), h_(dt) {
+  NewtonStepper(const model::Model& m, double dt, const NewtonOptions& o) : m_(m), h_(dt), o_(o) {
     const model::Linearization lin = model::linearize(m);
     for (int k = 0; k < kDof; ++k) {
       // truck residuals in velocity units: Q_k over the linear damping of its own velocity
@@ -229,7 +243,7 @@ class NewtonStepper {
       double previous = std::numeric_limits<double>::infinity();
       // attempt 0: modified Newton (the last Jacobian); then full Newton, which a piecewise-
       // linear system needs where an element changes segment during the iteration
-      for (int it = 0; it < 20; ++it) {
+      for (int it = 0; it < o_.max_iterations; ++it) {
         if (attempt > 0 && it > 0) form_jacobian(x0, rate0, z, u1, inertia, st);
         const State r = residual(x0, rate0, z, u1, inertia);
         ++st.evaluations;
@@ -237,7 +251,7 @@ class NewtonStepper {
         if (!dz.allFinite()) break;
         if (attempt > 0) {  // damped: backtrack until the residual falls (segments can make Newton cycle)
           const double r0 = r.norm();
-          for (int b = 0; b < 12 && residual(x0, rate0, z + dz, u1, inertia).norm() > r0; ++b) dz *= 0.5;
+          for (int b = 0; b < o_.max_backtracks && residual(x0, rate0, z + dz, u1, inertia).norm() > r0; ++b) dz *= 0.5;
           st.evaluations += 1;
         }
         z += dz;
@@ -289,19 +303,20 @@ class NewtonStepper {
     Eigen::Matrix<double, kStates, kStates> J;
     for (int j = 0; j < kStates; ++j) {
       State zp = z;
-      const double hj = 1e-7 * std::max(j % 2 == 0 ? 1e-2 : 1.0, std::fabs(z[j]));
+      const double hj = o_.fd_step * std::max(j % 2 == 0 ? 1e-2 : 1.0, std::fabs(z[j]));
       zp[j] += hj;
       J.col(j) = (residual(x0, rate0, zp, u1, inertia) - r) / hj;
     }
     st.evaluations += kStates + 1;
     ++st.jacobians;
     lu_.compute(J);
-    have_jacobian_ = lu_.rcond() > 1e-15;
+    have_jacobian_ = lu_.rcond() > o_.min_rcond;
     jacobian_inertia_ = inertia;
   }
 
   const model::Model& m_;
   double h_;
+  NewtonOptions o_;
   model::Data d_;
   State rate_ = State::Zero();  // x_1' at the current state
   // The truck displacements' rule, q_n+1 = q_n + h ((1 - theta) v_n + theta v_n+1), theta = 1:
@@ -326,7 +341,7 @@ class NewtonStepper {
 
 RunStats run_reduced_newton(const model::Model& m, const Course& course, const Settings& s, double duration, State x,
                             Emitter& emit, RunStats& st) {
-  NewtonStepper stepper(m, s.dt);
+  NewtonStepper stepper(m, s.dt, s.newton);
   track::Inputs in = course.inputs(0.0);
   stepper.start(x, input_vector(in));
   const long n = std::lround(duration / s.dt);
@@ -342,20 +357,389 @@ RunStats run_reduced_newton(const model::Model& m, const Course& course, const S
   return st;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The adaptive reduced-newton: TR-BDF2 on the index-1 DAE of the reduced model.
+//
+// Unknowns z = x (32 states). Differential rows: the body's 16 states (q_b' = v_b,
+// v_b' = Q_b / M_b) and the truck displacements (q_t' = v_t); algebraic rows: the truck
+// velocities, fixed by Q_t(z, u) = 0 (App. B.4.2: massless trucks and bolsters).
+//
+// TR-BDF2 (Bank et al. 1985, IEEE Trans. CAD 4; in the ESDIRK form and with the embedded
+// error estimate of Hosea & Shampine 1996, Appl. Numer. Math. 20, 21-37): a trapezoidal stage
+// to t + gamma h, then a BDF2 stage to t + h, gamma = 2 - sqrt 2. Butcher tableau
+//     0     |  0    0    0
+//     gamma |  d    d    0          d = gamma / 2,  w = sqrt(2) / 4
+//     1     |  w    w    d
+//     b     |  w    w    d          (stiffly accurate: the result is the last stage)
+//     b^    | (1-w)/3 (3w+1)/3 d/3  (third order)
+// L-stable and stiffly accurate, so each algebraic truck velocity is the one the truck
+// equations fix at the end of the step (nothing carries over from the step before, unlike the
+// trapezoidal rule), and second order on every differential state. Where saturated elements
+// leave a truck equation depending on its displacement only (then of index 2 locally), an
+// error in the start velocity v_0 enters the last stage through a_31 and, via the trapezoidal
+// stage (which returns -v_0), through a_32; as a_31 = a_32 the two cancel.
+//
+// Both implicit stages have the same Newton matrix N = [I - d h J_f on the differential rows;
+// dQ_t/dz on the truck rows], factorised once per step size; J_f, the model Jacobian, is kept
+// across steps and step sizes (it does not depend on h) and formed again only when a stage's
+// Newton iteration fails to converge with it.
+//
+// Error: est = N^-1 h sum (b - b^)_j K_j (the filtered estimate of Hosea & Shampine, which stays
+// bounded on stiff components), measured on the 24 differential states in the max norm over
+// weights tolerance * (floor + running peak |x_i|). Step control h_new = h min(4, max(0.2,
+// 0.9 err^-1/3)); a step within [1, 1.2] of the last is not changed (keeps the factorisation).
+// Steps end exactly where an axle passes a rail joint (the inputs' slope jumps there, App.
+// B.3.7's cusps) and are never longer than kJointStepFraction x_J / v.
+//
+// Outputs: the observer sees every accepted step and, at each multiple of output_interval,
+// the cubic Hermite interpolant of the differential states (from the step's end values and
+// rates) with the truck velocities interpolated by the quadratic through their values at
+// t, t + gamma h and t + h, evaluated afresh.
+//
+// If a stage does not converge with a fresh Jacobian the step is cut by 4; below kFallbackStep
+// the run takes kFallbackRun steps of the fixed-step scheme (run_reduced_adaptive). With
+// `inertia` every row is differential (the trucks' own inertia: the full model's equations).
+class TrBdf2 {
+ public:
+  TrBdf2(const model::Model& m, const Settings& s) : m_(m), s_(s) {
+    for (int k = 0; k < kDof; ++k) {
+      const bool length = k == model::body_lateral || k == model::body_vertical || k == model::body_vertical_bending ||
+                          k == model::body_lateral_bending || k == model::truck_a_lateral ||
+                          k == model::truck_b_lateral;
+      floor_[2 * k] = length ? 0.01 : 1e-4;     // in or rad
+      floor_[2 * k + 1] = length ? 0.1 : 1e-3;  // in/s or rad/s
+      // the truck equations' residuals, Q_k, in velocity units (over its own linear damping)
+      scale_[k] = 1.0;
+    }
+    const model::Linearization lin = model::linearize(m);
+    for (int k = kBodyDof; k < kDof; ++k) {
+      const double c = std::fabs(lin.F(2 * k + 1, 2 * k + 1)) * m.mass[k];
+      scale_[k] = c > 0.0 ? 1.0 / c : 1.0 / m.mass[k];
+    }
+    peak_.setZero();
+  }
+
+  void start(const State& x0, const InputVector& u0, RunStats& st) {
+    x_ = x0;
+    jacobian(x_, u0, st);
+    rates(x_, u0, k1_);
+    ++st.evaluations;
+    for (int i = 0; i < kStates; ++i) peak_[i] = std::fabs(x_[i]);
+  }
+  const State& state() const { return x_; }
+  const model::Data& data() const { return d_; }
+
+  // one attempt at a step of h from (t, state()); true if accepted (then state(), data() and
+  // the interpolant describe the new point); `err` is the error norm (or infinity)
+  bool attempt(const Course& course, double t, double h, bool inertia, RunStats& st, double& err) {
+    err = std::numeric_limits<double>::infinity();
+    const InputVector u2 = input_vector(course.inputs(t + kGamma * h));
+    in_end_ = course.inputs(t + h);
+    const InputVector u3 = input_vector(in_end_);
+    weights();
+    // pass 0: modified Newton with the kept Jacobian; pass 1: full, damped Newton
+    for (int pass = 0; pass < 2; ++pass) {
+      const bool full = pass == 1;
+      factor(kD * h, inertia, st);
+      // stage 2: trapezoidal rule to t + gamma h
+      State base2 = x_, y2 = x_;
+      for (int i = 0; i < kStates; ++i)
+        if (differential(i, inertia)) {
+          base2[i] = x_[i] + h * kD * k1_[i];
+          y2[i] = x_[i] + kGamma * h * k1_[i];
+        }
+      if (!stage(base2, kD * h, u2, inertia, full, y2, st)) continue;
+      State k2 = State::Zero(), base3 = x_;
+      for (int i = 0; i < kStates; ++i)
+        if (differential(i, inertia)) {
+          k2[i] = (y2[i] - base2[i]) / (kD * h);
+          base3[i] = x_[i] + h * kW * (k1_[i] + k2[i]);
+        }
+      // stage 3: BDF2 to t + h, from the extrapolation of the first stage
+      State y3 = x_ + (y2 - x_) / kGamma;
+      if (!stage(base3, kD * h, u3, inertia, full, y3, st)) continue;
+      State k3 = State::Zero();
+      for (int i = 0; i < kStates; ++i)
+        if (differential(i, inertia)) k3[i] = (y3[i] - base3[i]) / (kD * h);
+      // the embedded estimate, filtered through N^-1
+      State e = State::Zero();
+      for (int i = 0; i < kStates; ++i)
+        if (differential(i, inertia)) e[i] = h * (kE1 * k1_[i] + kE2 * k2[i] + kE3 * k3[i]);
+      const State ef = lu_.solve(e);
+      err = 0.0;
+      for (int i = 0; i < kStates; ++i)
+        if (differential(i, inertia)) err = std::max(err, std::fabs(ef[i]) / weight_[i]);
+      if (!std::isfinite(err)) err = std::numeric_limits<double>::infinity();
+      if (err > 1.0) return false;
+      // accepted: the end point, its rates (K3 of a stiffly accurate method is the end's x_1')
+      x_prev_ = x_;
+      k_prev_ = k1_;
+      v_mid_ = y2;
+      h_last_ = h;
+      x_ = y3;
+      model::evaluate(m_, x_, u3, d_);
+      ++st.evaluations;
+      for (int i = 0; i < kStates; ++i) peak_[i] = std::max(peak_[i], std::fabs(x_[i]));
+      for (int k = 0; k < kDof; ++k) {  // x' at the end point (the next step's K_1)
+        k1_[2 * k] = x_[2 * k + 1];
+        k1_[2 * k + 1] = d_.acceleration[k];
+      }
+      fresh_jacobian_ = false;
+      return true;
+    }
+    return false;
+  }
+
+  const track::Inputs& end_inputs() const { return in_end_; }
+
+  // the state at theta in [0, 1] of the last accepted step
+  State interpolate(double theta) const {
+    const double h = h_last_, t2 = theta * theta, t3 = t2 * theta;
+    const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + theta, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+    State out;
+    for (int i = 0; i < kStates; ++i) {
+      if (differential(i, false)) {
+        out[i] = h00 * x_prev_[i] + h10 * h * k_prev_[i] + h01 * x_[i] + h11 * h * k1_[i];
+      } else {  // the quadratic through 0, gamma, 1
+        const double a = x_prev_[i], b = v_mid_[i], c = x_[i], g = kGamma;
+        const double la = (theta - g) * (theta - 1) / g, lb = theta * (theta - 1) / (g * (g - 1)),
+                     lc = theta * (theta - g) / (1 - g);
+        out[i] = la * a + lb * b + lc * c;
+      }
+    }
+    return out;
+  }
+
+ private:
+  static constexpr double kGamma = 2.0 - 1.4142135623730951;
+  static constexpr double kD = kGamma / 2.0;
+  static constexpr double kW = 1.4142135623730951 / 4.0;
+  // b - b^ of the tableau above
+  static constexpr double kE1 = kW - (1.0 - kW) / 3.0;
+  static constexpr double kE2 = kW - (3.0 * kW + 1.0) / 3.0;
+  static constexpr double kE3 = kD - kD / 3.0;
+
+  static bool differential(int i, bool inertia) { return inertia || i < 2 * kBodyDof || i % 2 == 0; }
+
+  void rates(const State& z, const InputVector& u, State& r) { model::derivative(m_, z, u, d_, r); }
+
+  void weights() {
+    for (int i = 0; i < kStates; ++i) weight_[i] = s_.tolerance * (floor_[i] + peak_[i]);
+  }
+
+  // J_f = d x' / d z from the elements' slopes (model::jacobian)
+  void jacobian(const State& z, const InputVector& u, RunStats& st) {
+    model::jacobian(m_, z, u, d_, jac_, s_.newton.fd_step);
+    ++st.evaluations;
+    ++st.jacobians;
+    fresh_jacobian_ = true;
+    have_lu_ = false;
+  }
+
+  void factor(double hd, bool inertia, RunStats& st) {
+    if (have_lu_ && hd == lu_hd_ && inertia == lu_inertia_) return;
+    Eigen::Matrix<double, kStates, kStates> n;
+    for (int i = 0; i < kStates; ++i) {
+      if (differential(i, inertia)) {
+        n.row(i) = -hd * jac_.row(i);
+        n(i, i) += 1.0;
+      } else {
+        const int k = i / 2;
+        n.row(i) = scale_[k] * m_.mass[k] * jac_.row(i);  // d (scale Q_k) / dz
+      }
+    }
+    lu_.compute(n);
+    ++st.factorizations;
+    have_lu_ = true;
+    lu_hd_ = hd;
+    lu_inertia_ = inertia;
+  }
+
+  // the stage residual: z - base - hd x'(z) on the differential rows, scale Q_t(z) on the others
+  State residual(const State& base, double hd, const InputVector& u, bool inertia, const State& z, RunStats& st) {
+    State f, r;
+    rates(z, u, f);
+    ++st.evaluations;
+    for (int i = 0; i < kStates; ++i)
+      r[i] = differential(i, inertia) ? z[i] - base[i] - hd * f[i] : scale_[i / 2] * d_.generalized_force[i / 2];
+    return r;
+  }
+
+  // solves the stage equations by Newton: modified (the factorised N of the kept Jacobian), or
+  // with `full` a fresh Jacobian at every iterate and the update halved while the residual
+  // (over the weights) does not fall, which a piecewise-linear system needs where an element
+  // changes segment during the iteration; false if it does not converge
+  bool stage(const State& base, double hd, const InputVector& u, bool inertia, bool full, State& z, RunStats& st) {
+    const auto norm = [&](const State& r) { return r.cwiseQuotient(weight_).norm(); };
+    double previous = std::numeric_limits<double>::infinity();
+    State r = residual(base, hd, u, inertia, z, st);
+    for (int it = 0; it < s_.newton.max_iterations; ++it) {
+      if (full) {
+        jacobian(z, u, st);
+        factor(hd, inertia, st);
+      }
+      State dz = lu_.solve(-r);
+      if (!dz.allFinite()) return false;
+      State zt = z + dz;
+      State rt = residual(base, hd, u, inertia, zt, st);
+      if (full) {
+        const double r0 = norm(r);
+        for (int b = 0; b < s_.newton.max_backtracks && !(norm(rt) <= r0); ++b) {
+          dz *= 0.5;
+          zt = z + dz;
+          rt = residual(base, hd, u, inertia, zt, st);
+        }
+      }
+      z = zt;
+      r = rt;
+      const double size = dz.cwiseAbs().cwiseQuotient(weight_).maxCoeff();
+      if (size <= s_.newton.stage_tolerance) return true;
+      if (!full && it > 0 && size > s_.newton.max_contraction * previous) return false;
+      previous = size;
+    }
+    return false;
+  }
+
+  const model::Model& m_;
+  const Settings& s_;
+  model::Data d_;
+  State x_ = State::Zero(), k1_ = State::Zero();  // the current point and its rates
+  State x_prev_ = State::Zero(), k_prev_ = State::Zero(), v_mid_ = State::Zero();
+  double h_last_ = 0;
+  track::Inputs in_end_{};
+  State floor_, peak_, weight_;
+  Coords scale_;
+  Eigen::Matrix<double, kStates, kStates> jac_ = Eigen::Matrix<double, kStates, kStates>::Zero();
+  bool fresh_jacobian_ = false;
+  Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
+  bool have_lu_ = false, lu_inertia_ = false;
+  double lu_hd_ = 0;
+};
+
+// the times at which an axle passes a rail joint, in (0, duration)
+std::vector<double> joint_times(const Course& c, double duration) {
+  std::vector<double> out;
+  if (c.speed <= 0.0) return out;
+  const track::Inputs in0 = c.inputs(0.0);
+  for (int i = 0; i < 4; ++i) {
+    const double behind = c.distance(0.0) - in0.axle[i].station;  // axle i is this far behind axle 1
+    for (bool left : {true, false})
+      for (double j : c.track->joints(left, c.distance(0.0) - behind, c.distance(duration) - behind)) {
+        const double t = (j + behind - c.start) / c.speed;
+        if (t > 0.0 && t < duration) out.push_back(t);
+      }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+RunStats run_reduced_adaptive(const model::Model& m, const Course& course, const Settings& s, double duration,
+                              const State& x0, Emitter& emit, RunStats& st) {
+  TrBdf2 stepper(m, s);
+  const track::Inputs in0 = course.inputs(0.0);
+  stepper.start(x0, input_vector(in0), st);
+  emit(0.0, x0, in0, stepper.data());
+  const std::vector<double> events = joint_times(course, duration);
+  std::size_t next_event = 0;
+  const auto& spec = course.track->spec();
+  double h_max = s.max_step;
+  if (course.speed > 0.0)
+    h_max = std::min(
+        h_max, kJointStepFraction * std::min(spec.lateral_joint_length, spec.vertical_joint_length) / course.speed);
+  // where Newton fails at steps down to kFallbackStep, kFallbackRun fixed steps (below)
+  constexpr double kFallbackStep = 1e-4;
+  constexpr int kFallbackRun = 20;
+  std::unique_ptr<NewtonStepper> fixed;
+  double h = std::min(1e-3, h_max), t = 0.0;
+  long next_output = 1;
+  while (t < duration * (1.0 - 1e-14)) {
+    while (next_event < events.size() && events[next_event] <= t * (1.0 + 1e-14) + 1e-12) ++next_event;
+    const double stop = next_event < events.size() ? std::min(events[next_event], duration) : duration;
+    const double planned = std::min(h, h_max);
+    double step = planned;
+    if (t + step >= stop - 1e-12 * (1.0 + stop))
+      step = stop - t;
+    else if (t + 1.5 * step > stop)
+      step = 0.5 * (stop - t);  // no sliver before the stop
+    const bool clipped = step < planned;
+    bool rejected = false;
+    double err = 0.0;
+    bool fold = false;
+    while (!stepper.attempt(course, t, step, false, st, err)) {
+      ++st.rejected_steps;
+      rejected = true;
+      if (std::isfinite(err)) {
+        step *= std::max(0.2, 0.9 * std::pow(err, -1.0 / 3.0));
+      } else if (step > kFallbackStep) {
+        step *= 0.25;
+      } else {
+        fold = true;
+        break;
+      }
+    }
+    if (fold) {
+      // no solution of the truck equations near (a fold, where saturated elements leave a truck
+      // equation without its velocity): kFallbackRun steps of the fixed-step scheme, whose
+      // backward Euler on the truck displacements steps over it, then TR-BDF2 again
+      if (!fixed) fixed = std::make_unique<NewtonStepper>(m, kDefaultFixedStep, s.newton);
+      State x = stepper.state();
+      fixed->start(x, input_vector(course.inputs(t)));
+      for (int i = 0; i < kFallbackRun && t + kDefaultFixedStep <= duration; ++i) {
+        const track::Inputs in = course.inputs(t + kDefaultFixedStep);
+        fixed->step(course, t, x, input_vector(in), st);
+        ++st.steps;
+        ++st.fallback_steps;
+        t += kDefaultFixedStep;
+        emit(t, x, in, fixed->data());
+      }
+      if (s.output_interval > 0.0)
+        while (next_output * s.output_interval <= t + 1e-12) ++next_output;
+      stepper.start(x, input_vector(course.inputs(t)), st);
+      h = kDefaultFixedStep;
+      continue;
+    }
+    ++st.steps;
+    const double t1 = t + step;
+    // the output times inside the step, at the interpolated state
+    if (s.output_interval > 0.0)
+      for (; next_output * s.output_interval < t1 - 1e-12; ++next_output) {
+        const double to = next_output * s.output_interval;
+        if (to <= t) continue;
+        emit(to, stepper.interpolate((to - t) / step));
+      }
+    t = t1;
+    emit(t, stepper.state(), stepper.end_inputs(), stepper.data());
+    // the next step from the error estimate; within [1, 1.2] of this one it stays (same LU);
+    // no growth straight after a rejection; a step shortened to end at a stop leaves h as it was
+    double ratio = err > 0.0 ? std::min(4.0, std::max(0.2, 0.9 * std::pow(err, -1.0 / 3.0))) : 4.0;
+    if (rejected) ratio = std::min(ratio, 1.0);
+    if (!(clipped && !rejected && ratio >= 1.0)) h = ratio < 1.0 || ratio > 1.2 ? step * ratio : step;
+  }
+  st.simulated_time = t;
+  return st;
+}
+
 }  // namespace
 
 RunStats simulate(const model::Model& m, const Course& course, const Settings& s, double duration, const State& x0,
                   const Observer& observe) {
-  require_in_range("dt_s", s.dt, 1e-7, 1.0, "s");
+  if (s.dt != 0.0) require_in_range("dt_s", s.dt, 1e-7, 1.0, "s");
+  require_in_range("tolerance", s.tolerance, 1e-8, 0.1, "");
+  require_in_range("max_step", s.max_step, 1e-6, 1.0, "s");
+  if (!(s.output_interval >= 0.0)) throw InputError("output_interval", "must be >= 0 s");
+  Settings fixed = s;  // the step of reduced-lagged and the observation interval of full
+  if (fixed.dt == 0.0) fixed.dt = kDefaultFixedStep;
   require_in_range("duration_s", duration, 0.0, 1e6, "s");
   if (course.track == nullptr) throw InputError("track", "the course has no track");
   Emitter emit{m, course, observe, {}};
   RunStats st;  // kept when a derailment ends the run early: its steps and evaluations so far
   try {
     switch (s.method) {
-      case Integrator::full: return run_full(m, course, s, duration, x0, emit, st);
-      case Integrator::reduced_lagged: return run_reduced_lagged(m, course, s, duration, x0, emit, st);
-      case Integrator::reduced_newton: return run_reduced_newton(m, course, s, duration, x0, emit, st);
+      case Integrator::full: return run_full(m, course, fixed, duration, x0, emit, st);
+      case Integrator::reduced_lagged: return run_reduced_lagged(m, course, fixed, duration, x0, emit, st);
+      case Integrator::reduced_newton:
+        return s.dt > 0.0 ? run_reduced_newton(m, course, s, duration, x0, emit, st)
+                          : run_reduced_adaptive(m, course, s, duration, x0, emit, st);
     }
   } catch (const Derailed& stop) {
     st.derailment = stop.what;

@@ -1,6 +1,7 @@
 // The assembly of the vehicle (App. B.2, B.3): see simcar/model/vehicle.hpp.
 #include "simcar/model/vehicle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -220,6 +221,90 @@ void evaluate(const Model& m, const State& x, const InputVector& u, Data& d) {
       Q[term.index] -= term.coefficient * f[c];
     }
   d.acceleration = Q.cwiseQuotient(m.mass);
+}
+
+void jacobian(const Model& m, const State& x, const InputVector& u, Data& d, StateMatrix& J, double fd_step) {
+  evaluate(m, x, u, d);
+  const VehicleParams& vp = m.vehicle;
+  const suspension::Elements& el = m.elements;
+  // G = d f / d x: each connection force's gradient over the 32 states. l_c = C_c q + ..., so
+  // d l_c / d x has C_c on the displacement columns and d l'_c / d x the same on the rates'.
+  Eigen::Matrix<double, kConnections, kStates> G = Eigen::Matrix<double, kConnections, kStates>::Zero();
+  const auto add = [&](int row, int c, double position_slope, double rate_slope) {
+    const SparseRow& r = m.geometry_rows[c];
+    for (int t = 0; t < r.size; ++t) {
+      G(row, 2 * r.terms[t].index) += position_slope * r.terms[t].coefficient;
+      G(row, 2 * r.terms[t].index + 1) += rate_slope * r.terms[t].coefficient;
+    }
+  };
+  // the suspension elements by their slopes (App. B.3.2-B.3.6)
+  for (int t = 0; t < 2; ++t) {
+    const int lat = truck_connection(t, c_lateral);
+    add(lat, lat, suspension::lateral_spring(el, d.local[lat]).slope,
+        suspension::lateral_damper(el, d.local_rate[lat]).slope);
+    for (Connection c : {c_vertical_right, c_vertical_left}) {
+      const int k = truck_connection(t, c);
+      add(k, k, suspension::vertical_spring(el, d.local[k]).slope, suspension::snubber(el, d.local_rate[k]).slope);
+    }
+    const int roll = truck_connection(t, c_roll), yaw = truck_connection(t, c_yaw), tram = truck_connection(t, c_tram);
+    add(roll, roll, suspension::roll_moment(el, d.local[roll]).slope, 0.0);
+    add(yaw, yaw, 0.0, suspension::centerplate_friction(el, d.local_rate[yaw]).slope);
+    add(tram, tram, suspension::tramming_torque(el, d.local[tram]).slope, 0.0);
+  }
+  // App. B.2.6: the wheel loads' gradients through the truck balance
+  const double two_b = 2.0 * vp.half_contact_distance, hsg = vp.bolster_height, wsg = vp.spring_group_semi_spacing;
+  std::array<StateRow, 2> load_left, load_right;
+  for (int t = 0; t < 2; ++t) {
+    const StateRow fzr = G.row(truck_connection(t, c_vertical_right));
+    const StateRow fzl = G.row(truck_connection(t, c_vertical_left));
+    const StateRow sum = -0.5 * (fzl + fzr);
+    const StateRow diff = (hsg * G.row(truck_connection(t, c_lateral)) + wsg * (fzr - fzl)) / two_b;
+    load_left[t] = 0.5 * (sum + diff);
+    load_right[t] = 0.5 * (sum - diff);
+  }
+  // §3.3: each axle's wheel/rail forces, differenced in their six arguments
+  for (int i = 0; i < 4; ++i) {
+    const int t = i / 2, cy = axle_lateral_connection(i), cp = axle_yaw_connection(i);
+    wheelrail::WheelsetState w;
+    w.y = d.local[cy];
+    w.psi = d.local[cp];
+    w.y_dot = d.local_rate[cy];
+    w.psi_dot = d.local_rate[cp];
+    w.speed = m.speed;
+    w.load_left = d.load_left[t];
+    w.load_right = d.load_right[t];
+    w.semi_clearance = d.semi_clearance[i];
+    const double f0 = d.wheelset[i].net_force(), m0 = d.wheelset[i].yaw_moment;
+    double df[6], dm[6];
+    double* args[6] = {&w.y, &w.psi, &w.y_dot, &w.psi_dot, &w.load_left, &w.load_right};
+    const double typical[6] = {1e-2, 1e-2, 1.0, 1e-2, 1.0, 1.0};  // in, rad, in/s, rad/s, lb, lb
+    for (int a = 0; a < 6; ++a) {
+      const double keep = *args[a], h = fd_step * std::max(std::fabs(keep), typical[a]);
+      *args[a] = keep + h;
+      const wheelrail::WheelsetForces p = wheelrail::wheelset_forces(m.law, w);
+      *args[a] = keep;
+      df[a] = (p.net_force() - f0) / h;
+      dm[a] = (p.yaw_moment - m0) / h;
+    }
+    add(cy, cy, df[0], df[2]);
+    add(cy, cp, df[1], df[3]);
+    G.row(cy) += df[4] * load_left[t] + df[5] * load_right[t];
+    add(cp, cy, dm[0], dm[2]);
+    add(cp, cp, dm[1], dm[3]);
+    G.row(cp) += dm[4] * load_left[t] + dm[5] * load_right[t];
+  }
+  // x' = (q', M^-1 Q), Q = Q_lin(q, u) - C^T f
+  J.setZero();
+  for (int k = 0; k < kDof; ++k) {
+    J(2 * k, 2 * k + 1) = 1.0;
+    J(2 * k + 1, 2 * k) = m.external_stiffness[k];
+  }
+  for (int c = 0; c < kConnections; ++c)
+    for (int t = 0; t < m.geometry_rows[c].size; ++t) {
+      const auto& term = m.geometry_rows[c].terms[t];
+      J.row(2 * term.index + 1) -= term.coefficient * G.row(c);
+    }
+  for (int k = 0; k < kDof; ++k) J.row(2 * k + 1) /= m.mass[k];
 }
 
 }  // namespace simcar::model

@@ -95,6 +95,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   integrate::Settings settings;
   settings.method = integrate::integrator_from_string(s.integrator);
   settings.dt = s.dt_s;
+  settings.tolerance = s.tolerance;
+  // the adaptive step's observations at every row time (also without a file: the same peaks)
+  settings.output_interval = options.output_interval_ft > 0.0
+                                  ? units::ft_to_in(options.output_interval_ft) / prepared.speed
+                                  : options.output_interval_s;
   settings.relative_tolerance = s.full_relative_tolerance;
   settings.absolute_tolerance = s.full_absolute_tolerance;
   const double car_length = 2.0 * (vp.half_wheelbase + vp.truck_semi_spacing);

@@ -77,6 +77,7 @@ json to_json(const Scenario& s) {
           {"readings", json{{"body_roll_inertia", s.readings.body_roll_inertia}}},
           {"integrator", s.integrator},
           {"dt_s", s.dt_s},
+          {"tolerance", s.tolerance},
           {"full_relative_tolerance", s.full_relative_tolerance},
           {"full_absolute_tolerance", s.full_absolute_tolerance},
           {"run_out_ft", optional_number(s.run_out_ft)}};
@@ -280,7 +281,10 @@ Scenario from_json(const json& j, const Reader& r) {
   s.readings.body_roll_inertia =
       r.choice(j.at("readings").at("body_roll_inertia"), "readings.body_roll_inertia", {"cg", "centerplate"});
   s.integrator = r.choice(j.at("integrator"), "integrator", {"full", "reduced-lagged", "reduced-newton"});
-  s.dt_s = r.number(j.at("dt_s"), "dt_s", 1e-6, 0.1, "s");
+  // 0: the adaptive step (integrate/simulate.hpp)
+  const bool adaptive = j.at("dt_s").is_number() && j.at("dt_s").get<double>() == 0.0;
+  s.dt_s = adaptive ? 0.0 : r.number(j.at("dt_s"), "dt_s", 1e-6, 0.1, "s");
+  s.tolerance = r.number(j.at("tolerance"), "tolerance", 1e-8, 0.1, "");
   s.full_relative_tolerance = r.number(j.at("full_relative_tolerance"), "full_relative_tolerance", 1e-13, 1e-2, "");
   s.full_absolute_tolerance = r.number(j.at("full_absolute_tolerance"), "full_absolute_tolerance", 1e-15, 1e-2, "");
   s.run_out_ft = r.optional(j.at("run_out_ft"), "run_out_ft", 0.0, 1e6, "ft");

@@ -9,19 +9,25 @@
 ///    with the linear F22 (exactly the report's x_2 = -F22^-1 (F21 x_1 + D_2 f + G_2 u) with f
 ///    from the previous step), then x_1,n+1 = x_1,n + dt/2 (x_1'(n) + x_1'(n+1)), where
 ///    x_1'(n+1) uses x_1,n with x_2,n+1 and u_n+1, as the report writes it.
-///  - `reduced-newton`: the improvement asked for in §6.2.2. The same reduced model, but each
-///    step solves the trapezoidal rule on x_1 together with the algebraic truck equations
-///    Q_T(x_1,n+1, x_2,n+1, u_n+1) = 0, by Newton to a tolerance, so the result depends on the
-///    step only through the integration error. The truck displacements (whose velocities are
-///    algebraic) use backward Euler (L-stable, stiffly accurate), the body the trapezoidal
-///    rule: the trapezoidal rule on the trucks lets a velocity fixed by a position constraint
-///    oscillate and grow, and verdicts at the edge then change with the step (simulate.cpp).
+///  - `reduced-newton`: the improvement asked for in §6.2.2. The same reduced model, an index-1
+///    DAE (body states and truck displacements differential, truck velocities fixed by the
+///    algebraic truck equations Q_T(x, u) = 0), solved implicitly by Newton to a tolerance, so
+///    the result depends on the step only through the integration error. Two forms:
+///    * dt = 0: TR-BDF2, L-stable and stiffly accurate, second order, with its
+///      embedded third-order error estimate choosing the step from `tolerance` (simulate.cpp
+///      gives the tableau and the control). The model Jacobian (model::jacobian, from the
+///      elements' slopes) is kept across steps and formed again only when Newton fails with it.
+///    * dt > 0: the fixed step of simcar 0.1: the trapezoidal rule on the body, backward Euler
+///      on the truck displacements (L-stable, stiffly accurate), the truck equations at the end
+///      of the step; a finite-difference Newton matrix. The trapezoidal rule on the trucks lets
+///      a velocity fixed by a position constraint oscillate and grow (simulate.cpp).
 ///    Singular cases: where saturated elements stop a truck equation from depending on its
 ///    velocity, the coupled system stays regular as long as the equation still depends on
-///    its position (it then fixes the position, and the trapezoidal relation the velocity).
-///    Only if the Newton matrix is found singular, or Newton fails after a fresh Jacobian, is
-///    the step retried with the trucks' own inertia put back into their equations for that
-///    step (implicit Euler on m_k q_k''), and the step is counted in `fallback_steps`.
+///    its position. Fixed step: only if Newton fails after a fresh Jacobian is the step
+///    retried with the trucks' own inertia put back into their equations for that step.
+///    Adaptive: where Newton fails at steps down to 0.1 ms (a fold: the truck equations have
+///    no solution near), 20 steps of the fixed 0.5 ms scheme step over it. Both count in
+///    `fallback_steps`.
 
 #include <functional>
 #include <string>
@@ -39,12 +45,51 @@ std::string to_string(Integrator i);
 /// Throws InputError (field `integrator`) for any other name.
 Integrator integrator_from_string(const std::string& name);
 
+/// The Newton and steady-state solver constants, in one place (issue #16 item 4).
+struct NewtonOptions {
+  /// Newton iterations per step (fixed step) or per stage (adaptive) before the Jacobian is
+  /// refreshed or the step cut.
+  int max_iterations = 20;
+  /// Halvings of a damped Newton update while the residual does not fall (fixed step).
+  int max_backtracks = 12;
+  /// Finite-difference step of a Jacobian column, relative to max(|z_j|, 1e-2) for a
+  /// displacement and max(|z_j|, 1) for a rate.
+  double fd_step = 1e-7;
+  /// A Newton matrix whose reciprocal condition estimate is below this is treated as singular.
+  double min_rcond = 1e-15;
+  /// Adaptive: a stage's Newton iteration has converged when its update is below this fraction
+  /// of the error weights (the tolerance's scale of each state).
+  double stage_tolerance = 0.05;
+  /// Adaptive: the iteration is abandoned when an update shrinks by less than this factor.
+  double max_contraction = 0.9;
+};
+
+/// reduced-newton's adaptive step (Settings::dt = 0): the step never exceeds this many times the
+/// time a joint's characteristic length takes to pass (App. B.3.7 x_J / v).
+inline constexpr double kJointStepFraction = 0.25;
+/// The step `reduced-lagged` and the observation interval of `full` take when Settings::dt = 0.
+inline constexpr double kDefaultFixedStep = 0.0005;
+
 struct Settings {
   Integrator method = Integrator::reduced_newton;
-  /// s: the step of the reduced integrators; the output interval of `full`.
+  /// s: > 0: the fixed step of the reduced integrators and the observation interval of `full`.
+  /// 0: `reduced-newton` chooses its step from its error estimate and `tolerance` (TR-BDF2,
+  /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep.
   double dt = 0.005;
+  /// reduced-newton adaptive: the local error allowed per step, relative to each state's scale
+  /// (the larger of its running peak magnitude and a floor: 0.01 in, 0.1 in/s, 1e-4 rad,
+  /// 1e-3 rad/s). At the default 1e-3 the derailment and measure verdicts of the report runs
+  /// are those of the fixed 0.5 ms step, but not every channel's peak is within 1 % of it
+  /// (docs/performance.md), so the scenarios' default stays the fixed step.
+  double tolerance = 1e-3;
+  /// reduced-newton adaptive: the largest step, s.
+  double max_step = 0.02;
+  /// reduced-newton adaptive: besides every accepted step, the observer is called at every
+  /// multiple of this interval, s, at the interpolated state (0: only at the steps).
+  double output_interval = 0.0;
   double relative_tolerance = 1e-7;  ///< `full` only
   double absolute_tolerance = 1e-9;  ///< `full` only
+  NewtonOptions newton{};
 };
 
 /// The 19 track inputs as the model's input vector u_1..u_19.
@@ -108,16 +153,20 @@ struct Derailment {
 struct RunStats {
   Derailment derailment;  ///< set when the run ended because a wheel climbed the rail
   long steps = 0;
-  long evaluations = 0;  ///< model evaluations
-  long jacobians = 0;    ///< Newton matrices formed (reduced-newton)
+  long evaluations = 0;     ///< model evaluations
+  long jacobians = 0;       ///< model Jacobians formed (reduced-newton)
+  long factorizations = 0;  ///< Newton matrices factorised (reduced-newton)
+  long rejected_steps = 0;  ///< adaptive steps rejected by the error test or Newton
   long fallback_steps = 0;
   double simulated_time = 0;
 };
 
-/// Integrates from x0 at t = 0 for `duration` s, calling `observe` at t = 0 and every output
-/// time. Ends early, with `derailment` set, when a wheel climbs past kDerailedOverlapIn.
-/// Throws NumericalError (with time, distance and the failing equation) when a solve fails or
-/// the state becomes non-finite or leaves the model's range.
+/// Integrates from x0 at t = 0 for `duration` s, calling `observe` at t = 0 and after every
+/// step (fixed step: every dt; adaptive: every accepted step, and at each multiple of
+/// Settings::output_interval at the interpolated state, in time order). Peaks and the
+/// derailment check therefore see every step. Ends early, with `derailment` set, when a wheel climbs past
+/// kDerailedOverlapIn. Throws NumericalError (with time, distance and the failing equation) when a solve fails or the
+/// state becomes non-finite or leaves the model's range.
 RunStats simulate(const model::Model& m, const Course& course, const Settings& s, double duration,
                   const model::State& x0, const Observer& observe);
 

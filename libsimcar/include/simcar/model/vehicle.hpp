@@ -112,6 +112,18 @@ struct Data {
 /// App. B.2-B.3: fills `d` for state x (report order) and inputs u (u_1..u_19).
 void evaluate(const Model& m, const State& x, const InputVector& u, Data& d);
 
+using StateMatrix = Eigen::Matrix<double, kStates, kStates>;
+using StateRow = Eigen::Matrix<double, 1, kStates>;
+
+/// J = d x' / d x of the full-model derivative at (x, u), assembled from the elements' own
+/// slopes (App. B.2-B.3 differentiated by the chain rule through the connections): each
+/// suspension element by the slope it returns (suspension/elements.hpp), the wheel loads
+/// through App. B.2.6's truck balance, and each axle's wheel/rail forces by forward differences
+/// (relative step `fd_step`) in their six arguments y, psi, y', psi' and the two wheel loads,
+/// the only part differenced (24 calls of the wheel/rail law instead of 33 model evaluations).
+/// Leaves `d` evaluated at (x, u). Tested against differences of the whole model.
+void jacobian(const Model& m, const State& x, const InputVector& u, Data& d, StateMatrix& J, double fd_step = 1e-7);
+
 /// The full-model state derivative x' = (q', M^-1 Q).
 inline void derivative(const Model& m, const State& x, const InputVector& u, Data& d, State& xdot) {
   evaluate(m, x, u, d);

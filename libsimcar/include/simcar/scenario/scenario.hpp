@@ -82,7 +82,11 @@ struct Scenario {
   TrackScenario track;
   Readings readings;
   std::string integrator = "reduced-newton";
-  double dt_s = 0.0005;  ///< s: the reduced integrators' step (tests/test_report_verdicts.cpp)
+  /// s: the reduced integrators' fixed step, the observation interval of `full`
+  /// (tests/test_report_verdicts.cpp); 0: reduced-newton's adaptive step from `tolerance`
+  /// (integrate/simulate.hpp)
+  double dt_s = 0.0005;
+  double tolerance = 1e-3;  ///< reduced-newton's adaptive step (dt_s = 0): the local error tolerance
   double full_relative_tolerance = 1e-7;  ///< `full` only: the adaptive step's tolerances
   double full_absolute_tolerance = 1e-9;
   /// extra run after axle 1 leaves the layout, ft (default: the car's length, so that all

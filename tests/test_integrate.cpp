@@ -1,0 +1,195 @@
+// The adaptive reduced-newton (TR-BDF2, integrate/simulate.hpp): its verdicts against the
+// fixed step on report scenarios, its accuracy on the sample run, its settings, the model Jacobian.
+// (The comparison over report scenarios is named "report ..." so that the sanitizer pass,
+// which skips report tests, leaves it out.)
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "simcar/core/error.hpp"
+#include "simcar/integrate/simulate.hpp"
+#include "simcar/integrate/steady.hpp"
+#include "simcar/model/vehicle.hpp"
+#include "simcar/run/batch.hpp"
+#include "simcar/run/run.hpp"
+#include "simcar/run/study.hpp"
+
+using namespace simcar;
+
+namespace {
+
+const std::string kStudy = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies/report.json";
+
+struct Outcome {
+  bool failed = false;
+  std::string error;
+  bool derailed = false;
+  double derailed_at_ft = 0;
+  nlohmann::json peaks;
+  std::array<bool, output::kMeasures> crossed{}, marginal{};
+  long steps = 0;
+};
+
+Outcome outcome_of(const Scenario& s) {
+  Outcome o;
+  try {
+    const RunResult r = run_scenario(s, {});
+    o.derailed = r.stats.derailment.occurred;
+    o.derailed_at_ft = r.stats.derailment.distance / 12.0;
+    o.peaks = nlohmann::json::parse(r.summary_json).at("peaks");
+    o.steps = r.stats.steps;
+    for (int k = 0; k < output::kMeasures; ++k) {
+      o.crossed[k] = r.measures[k].crossed;
+      o.marginal[k] = r.measures[k].marginal();
+    }
+  } catch (const NumericalError& e) {
+    o.failed = true;
+    o.error = e.what();
+  }
+  return o;
+}
+
+// the converged reference: the fixed step of a tenth of a millisecond
+constexpr double kConvergedDt = 1e-4;
+
+}  // namespace
+
+TEST_CASE("report accuracy: the adaptive run's verdicts are the fixed step's on report runs", "[report][integrate]") {
+  // a CI sample of the report study: tangent and curved track, rocking, the edge runs whose
+  // verdicts once changed with the step (5/10, 5/11, x/6); SIMCAR_ALL_REPORT_ACCURACY=1 takes
+  // every run of the study (docs/vehicle.md), where the adaptive step is known to fail on T/32
+  // (it diverges at 469 ft) and not to finish T/33 in reasonable time: not yet the default. The peaks of every channel
+  // are NOT all within 1 % at the default tolerance (docs/performance.md): that is why the adaptive step is not the
+  // scenarios' default yet; the lead outer wheel's peak force is checked on the sample run below.
+  const bool all = std::getenv("SIMCAR_ALL_REPORT_ACCURACY") != nullptr;
+  const std::vector<std::string> sample{"10-1", "15-3", "C-5", "5-10", "5-11", "x-6", "rock-10-16"};
+  const Study study = load_study(kStudy);
+  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
+  std::vector<std::size_t> picked;
+  for (std::size_t i = 0; i < study.runs.size(); ++i)
+    if (all || std::find(sample.begin(), sample.end(), study.runs[i].id) != sample.end()) picked.push_back(i);
+  REQUIRE(picked.size() == (all ? study.runs.size() : sample.size()));
+  const int n = static_cast<int>(picked.size());
+  std::vector<Outcome> adaptive(picked.size()), fixed(picked.size());
+  parallel_for(2 * n, 0, [&](int job) {
+    const std::size_t i = picked[static_cast<std::size_t>(job % n)];
+    std::vector<std::string> set;
+    for (const auto& [k, v] : study.runs[i].set) set.push_back(k + "=" + v);
+    const std::string path = study.runs[i].scenario_path.empty() ? "" : dir + "/" + study.runs[i].scenario_path;
+    Scenario s = load_scenario(path, set);
+    if (job < n) s.dt_s = 0.0;  // adaptive; else the default fixed step
+    (job < n ? adaptive : fixed)[static_cast<std::size_t>(job % n)] = outcome_of(s);
+  });
+  for (std::size_t j = 0; j < picked.size(); ++j) {
+    const Outcome &a = adaptive[j], &c = fixed[j];
+    INFO("run " << study.runs[picked[j]].id << (a.failed ? ": adaptive failed: " + a.error : "")
+                << (c.failed ? ": fixed failed: " + c.error : ""));
+    REQUIRE(a.failed == c.failed);
+    if (a.failed) continue;
+    CHECK(a.derailed == c.derailed);
+    if (a.derailed && c.derailed) CHECK(std::fabs(a.derailed_at_ft - c.derailed_at_ft) <= 10.0);
+    for (int k = 0; k < output::kMeasures; ++k)
+      if (!a.marginal[k] && !c.marginal[k]) {
+        INFO("measure " << output::measure_table()[k].name);
+        CHECK(a.crossed[k] == c.crossed[k]);
+      }
+  }
+}
+
+TEST_CASE("adaptive reduced-newton: fewer steps than the fixed step, the sample's peak within 1 %", "[integrate]") {
+  Scenario s = load_scenario("", {"dt_s=0"});
+  const RunResult a = run_scenario(s, {});
+  s.dt_s = kConvergedDt;
+  const RunResult c = run_scenario(s, {});
+  CHECK(a.stats.steps * 5 < c.stats.steps);
+  CHECK(a.stats.jacobians < a.stats.steps);  // the model Jacobian is kept across steps (not formed per step)
+  CHECK(std::fabs(a.peak_axle1_left_force_lbf / c.peak_axle1_left_force_lbf - 1.0) <= 0.01);
+  // a tighter tolerance takes more steps and comes closer
+  s.dt_s = 0.0;
+  s.tolerance = 1e-5;
+  const RunResult t = run_scenario(s, {});
+  CHECK(t.stats.steps > a.stats.steps);
+  CHECK(std::fabs(t.peak_axle1_left_force_lbf / c.peak_axle1_left_force_lbf - 1.0) <= 0.002);
+}
+
+TEST_CASE("adaptive reduced-newton: the observer sees every output time and every step, in order", "[integrate]") {
+  const Scenario sc = load_scenario("", {});
+  const Prepared p(sc);
+  integrate::Settings set;
+  set.dt = 0.0;
+  set.output_interval = 0.01;
+  const integrate::SteadyState steady = integrate::solve_steady(p.model, p.start_inputs());
+  std::vector<double> times;
+  const integrate::RunStats st = integrate::simulate(p.model, p.course(), set, 1.0, steady.x,
+                                                     [&](const integrate::Sample& smp) { times.push_back(smp.time); });
+  REQUIRE(times.size() >= 101);
+  CHECK(std::is_sorted(times.begin(), times.end()));
+  CHECK(times.front() == 0.0);
+  CHECK(times.back() == Approx(1.0).margin(1e-12));
+  long outputs = 0;
+  for (double t : times)
+    if (std::fabs(t / 0.01 - std::round(t / 0.01)) < 1e-9) ++outputs;
+  CHECK(outputs >= 101);
+  CHECK(static_cast<long>(times.size()) >= st.steps + 1);
+}
+
+TEST_CASE("integrator settings: dt 0 is adaptive, a bad tolerance is an InputError naming it", "[integrate]") {
+  CHECK(load_scenario("", {}).dt_s == 0.0005);  // the default stays the fixed step
+  CHECK(load_scenario("", {"dt_s=0"}).dt_s == 0.0);
+  CHECK(load_scenario("", {"dt_s=0.001"}).dt_s == 0.001);
+  CHECK_THROWS_AS(load_scenario("", {"dt_s=-1"}), InputError);
+  CHECK_THROWS_WITH(load_scenario("", {"tolerance=0"}), Catch::Contains("tolerance"));
+  CHECK_THROWS_WITH(load_scenario("", {"tolerance=0.5"}), Catch::Contains("tolerance"));
+  // a fixed step still gives exactly duration / dt steps
+  Scenario s = load_scenario("", {"dt_s=0.002"});
+  const RunResult r = run_scenario(s, {});
+  CHECK(r.stats.steps == std::lround(r.stats.simulated_time / 0.002));
+}
+
+TEST_CASE("model::jacobian agrees with central differences of the whole model", "[integrate][model]") {
+  // on a curve with the flange in contact and the elements off their linear ranges
+  const Scenario sc = load_scenario("", {});
+  const Prepared p(sc);
+  const integrate::Course course = p.course();
+  const integrate::SteadyState steady = integrate::solve_steady(p.model, p.start_inputs());
+  model::Data d;
+  int checked = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    model::State x = steady.x;
+    // deterministic perturbations of every state (in, rad and their rates)
+    for (int i = 0; i < model::kStates; ++i) {
+      const double a = std::sin(1.7 * i + 2.3 * trial + 0.4);
+      x[i] += (i % 2 == 0 ? 0.02 : 0.3) * a * (trial / 5.0);
+    }
+    const model::InputVector u = integrate::input_vector(course.inputs(0.37 * trial));
+    model::StateMatrix J;
+    model::jacobian(p.model, x, u, d, J);
+    model::State r0;
+    model::derivative(p.model, x, u, d, r0);
+    for (int j = 0; j < model::kStates; ++j) {
+      const double h = 1e-6 * std::max(j % 2 == 0 ? 1e-2 : 1.0, std::fabs(x[j]));
+      model::State xp = x, xm = x, rp, rm;
+      xp[j] += h;
+      xm[j] -= h;
+      model::derivative(p.model, xp, u, d, rp);
+      model::derivative(p.model, xm, u, d, rm);
+      const model::State fd = (rp - rm) / (2.0 * h);
+      // a central difference across an element's knee is no derivative: skip such columns
+      // (one-sided differences disagree)
+      const model::State fwd = (rp - r0) / h, bwd = (r0 - rm) / h;
+      const double scale = fd.cwiseAbs().maxCoeff() + 1e-6;
+      if ((fwd - bwd).cwiseAbs().maxCoeff() > 1e-3 * scale) continue;
+      INFO("trial " << trial << ", column " << j);
+      // 1e-3: the wheel/rail part of J is a forward difference (error of order fd_step times the
+      // law's curvature, large near flange contact); an error of the chain rule would be of order 1
+      CHECK((J.col(j) - fd).cwiseAbs().maxCoeff() <= 1e-3 * scale);
+      ++checked;
+    }
+  }
+  CHECK(checked >= 6 * model::kStates * 9 / 10);  // at most a tenth of the columns at a knee
+}
