@@ -3,8 +3,8 @@
 // full model's cost climbs as speed falls and state reduction's does not), and the
 // throughput of a batch of runs on 1 and 2 threads.
 //
-// The default run (BM_SampleRunDefault, BM_Speed/default) is the scenario's own settings: the
-// adaptive reduced-newton at its default tolerance.
+// The default run (BM_SampleRunDefault, BM_Speed/default) is the scenario's own settings
+// (reduced-newton at the fixed 0.5 ms); BM_SampleRunAdaptive the adaptive step (dt_s = 0).
 //
 // Matched accuracy: each integrator at the largest step (loosest tolerance) that keeps the
 // sample run's peak lead outer wheel lateral force within 1 % of its model's reference. The
@@ -98,7 +98,7 @@ const Matched& matched() {
   return m;
 }
 
-// "default": the scenario's own settings (the adaptive reduced-newton at its default tolerance)
+// "default": the scenario's own settings
 simcar::Scenario at_matched(simcar::Scenario s, const std::string& integrator) {
   if (integrator == "default") return s;
   const Matched& m = matched();
@@ -202,6 +202,13 @@ void whole_run(benchmark::State& state, const simcar::Scenario& s) {
 // the default run: `simcar run` with no arguments (the adaptive reduced-newton), in-process
 void BM_SampleRunDefault(benchmark::State& state) { whole_run(state, sample()); }
 BENCHMARK(BM_SampleRunDefault)->Unit(benchmark::kMillisecond)->Iterations(3);
+// the adaptive reduced-newton (dt_s = 0) at its default tolerance
+void BM_SampleRunAdaptive(benchmark::State& state) {
+  simcar::Scenario s = sample();
+  s.dt_s = 0.0;
+  whole_run(state, s);
+}
+BENCHMARK(BM_SampleRunAdaptive)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_SampleRunMatched(benchmark::State& state, const char* integrator) {
   whole_run(state, at_matched(sample(), integrator));
