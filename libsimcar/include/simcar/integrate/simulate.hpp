@@ -45,7 +45,8 @@ std::string to_string(Integrator i);
 /// Throws InputError (field `integrator`) for any other name.
 Integrator integrator_from_string(const std::string& name);
 
-/// The Newton and steady-state solver constants, in one place (issue #16 item 4).
+/// reduced-newton's Newton constants, in one place (issue #16 item 4; the steady-state
+/// solver's, integrate/steady.cpp, are not yet moved here).
 struct NewtonOptions {
   /// Newton iterations per step (fixed step) or per stage (adaptive) before the Jacobian is
   /// refreshed or the step cut.
@@ -77,7 +78,7 @@ struct Settings {
   /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep.
   double dt = 0.005;
   /// reduced-newton adaptive: the local error allowed per step, relative to each state's scale
-  /// (the larger of its running peak magnitude and a floor: 0.01 in, 0.1 in/s, 1e-4 rad,
+  /// (a floor plus its running peak magnitude; floors 0.01 in, 0.1 in/s, 1e-4 rad,
   /// 1e-3 rad/s). At the default 1e-3 the derailment and measure verdicts of the report runs
   /// are those of the fixed 0.5 ms step, but not every channel's peak is within 1 % of it
   /// (docs/performance.md), so the scenarios' default stays the fixed step.
