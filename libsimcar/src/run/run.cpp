@@ -64,10 +64,14 @@ namespace {
 
 // --- the stages of a run (as mj_forward's): prepare, start, record while integrating, write ----
 
-integrate::Settings integrator_settings(const Scenario& s) {
+integrate::Settings integrator_settings(const Scenario& s, const Prepared& p, const RunOptions& options) {
   integrate::Settings settings;
   settings.method = s.integrator;
   settings.dt = s.dt_s;
+  settings.tolerance = s.tolerance;
+  // the adaptive step's observations at every row time (also without a file: the same peaks)
+  settings.output_interval = options.output_interval_ft > 0.0 ? units::ft_to_in(options.output_interval_ft) / p.speed
+                                                              : options.output_interval_s;
   settings.relative_tolerance = s.full_relative_tolerance;
   settings.absolute_tolerance = s.full_absolute_tolerance;
   return settings;
@@ -124,7 +128,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   Recorder recorder(prepared.model, prepared.wheel_rail,
                     {options.output_interval_s, options.output_interval_ft, options.channels}, csv.get(),
                     options.observer);
-  result.stats = integrate::simulate(prepared.model, course, integrator_settings(s),
+  result.stats = integrate::simulate(prepared.model, course, integrator_settings(s, prepared, options),
                                      (end - options.start_in) / prepared.speed, steady.x,
                                      [&](const integrate::Sample& smp) { recorder.observe(smp); });
   recorder.finish(result);

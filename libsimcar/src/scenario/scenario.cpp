@@ -273,6 +273,8 @@ struct FieldReader {
 
 // the checks between fields, after each field has passed its own
 void check_together(const Scenario& s, const Reader& r) {
+  if (s.dt_s > 0.0 && s.dt_s < 1e-6)  // 0 is the adaptive step
+    r.fail("dt_s", "value " + detail::format_number(s.dt_s) + " s is neither 0 (adaptive) nor in [1e-06, 0.1] s");
   const TrackScenario& ts = s.track;
   if (!ts.balance_speed_mph && !ts.superelevation_in)
     r.fail("track.superelevation_in", "give track.superelevation_in or track.balance_speed_mph (both are null)");

@@ -97,7 +97,11 @@ struct Scenario {
   TrackScenario track;
   Readings readings;
   integrate::Integrator integrator = integrate::Integrator::reduced_newton;
-  double dt_s = 0.0005;  ///< s: the reduced integrators' step (tests/test_report_verdicts.cpp)
+  /// s: the reduced integrators' fixed step, the observation interval of `full`
+  /// (tests/test_report_verdicts.cpp); 0: reduced-newton's adaptive step from `tolerance`
+  /// (integrate/simulate.hpp)
+  double dt_s = 0.0005;
+  double tolerance = 1e-3;  ///< reduced-newton's adaptive step (dt_s = 0): the local error tolerance
   double full_relative_tolerance = 1e-7;
   double full_absolute_tolerance = 1e-9;
   std::optional<double> run_out_ft;
@@ -175,7 +179,10 @@ void visit_top_fields(Scenario& s, V&& v) {
   v.number(FieldDoc{"speed_mph", "mph", "running speed"}, s.speed_mph, 0.1, 150.0);
   v.choice(FieldDoc{"integrator", "", "reduced-newton (state reduction, Newton on the truck equations), reduced-lagged (SIMCAR's App. B.4.2 scheme) or full (all 32 states, Dormand-Prince)"},
            s.integrator);
-  v.number(FieldDoc{"dt_s", "s", "step of the reduced integrators; output interval of full"}, s.dt_s, 1e-6, 0.1);
+  v.number(FieldDoc{"dt_s", "s", "fixed step of the reduced integrators (at least 1e-6 s), output interval of full; 0: reduced-newton's adaptive step (TR-BDF2) from tolerance"},
+           s.dt_s, 0.0, 0.1);
+  v.number(FieldDoc{"tolerance", "", "reduced-newton with dt_s = 0: the local error tolerance, relative to each state's running peak"},
+           s.tolerance, 1e-8, 0.1);
   v.number(FieldDoc{"full_relative_tolerance", "", "full only: relative tolerance of the adaptive step"},
            s.full_relative_tolerance, 1e-13, 1e-2);
   v.number(FieldDoc{"full_absolute_tolerance", "", "full only: absolute tolerance of the adaptive step"},
