@@ -22,6 +22,7 @@ add_executable(simcar_tests
   test_criteria.cpp
   test_vehicle_file.cpp
   test_contact.cpp
+  test_study_shards.cpp
 )
 find_package(nlohmann_json 3.2 REQUIRED)
 target_link_libraries(simcar_tests PRIVATE simcar::simcar Catch2::Catch2 nlohmann_json::nlohmann_json)
@@ -57,6 +58,22 @@ if(TARGET simcar_cli)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_study_kill.sh $<TARGET_FILE:simcar_cli>
             ${CMAKE_CURRENT_SOURCE_DIR}/data/quick-study.json ${CMAKE_CURRENT_BINARY_DIR}/study-kill)
   set_tests_properties(study.killed_and_resumed PROPERTIES TIMEOUT 600)
+  # a study as 3 parts and their merge against one process (docs/study.md "Sharding")
+  add_test(NAME study.shards_merge
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_study_shards.sh $<TARGET_FILE:simcar_cli>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/shard-study.json ${CMAKE_CURRENT_BINARY_DIR}/study-shards
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(study.shards_merge PROPERTIES TIMEOUT 600)
+  # the same study as a Slurm job array and a merge job on a single-node Slurm the test starts
+  # (skipped unless root with slurm-wlm and munge installed); not in the sanitizer build, which
+  # checks memory, not the scheduler
+  if(NOT SIMCAR_SANITIZE)
+    add_test(NAME study.slurm_array
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_slurm.sh $<TARGET_FILE:simcar_cli>
+              ${CMAKE_CURRENT_SOURCE_DIR}/data/shard-study.json ${CMAKE_CURRENT_BINARY_DIR}/study-slurm
+              ${PROJECT_SOURCE_DIR})
+    set_tests_properties(study.slurm_array PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  endif()
   # every example scenario runs
   file(GLOB example_scenarios ${PROJECT_SOURCE_DIR}/examples/scenarios/*.json)
   foreach(scenario ${example_scenarios})

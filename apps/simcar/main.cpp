@@ -6,7 +6,7 @@
 //   simcar check      the component check values of the report (Nadal limits, friction
 //                     moments, derived parameters, Table 5.2-1, element breakpoints)
 //   simcar --version
-//   simcar study STUDY.json --out DIR [--jobs N] [--resume]
+//   simcar study STUDY.json --out DIR [--jobs N] [--resume] [--shard K/N | --merge]
 //   simcar limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T] [--out DIR]
 //   simcar curve [SCENARIO.json] [--curves ...] [--mu ...] [--gauge ...] [--out DIR]
 // Exit codes: 0 done, 1 unexpected error, 2 bad input (usage, scenario), 3 the run failed
@@ -42,8 +42,9 @@ int usage(std::FILE* to) {
                "      [--channels name,name,...]\n"
                "              run a scenario (default: the report's sample run), write\n"
                "              DIR/timeseries.csv and DIR/summary.json (DIR default: out)\n"
-               "  study STUDY.json --out DIR [--jobs N] [--resume]\n"
-               "              run a study (lists, grids, limit searches); DIR/results.csv, results.json\n"
+               "  study STUDY.json --out DIR [--jobs N] [--resume] [--shard K/N | --merge]\n"
+               "              run a study (lists, grids, limit searches); DIR/results.csv, results.json;\n"
+               "              --shard K/N runs part K of N only, --merge writes the tables of the parts\n"
                "  limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T]\n"
                "      [--set path=value ...] [--out DIR]\n"
                "              the critical value of FIELD for a derailment measure, by bisection\n"
@@ -218,20 +219,29 @@ double flag_number(int argc, char** argv, int& i, const char* flag) {
 
 int study(int argc, char** argv) {
   std::string path, out;
-  int jobs = 0;
-  bool resume = false;
+  simcar::StudyOptions so;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--resume")
-      resume = true;
+      so.resume = true;
+    else if (a == "--merge")
+      so.merge = true;
     else if (a == "--out")
       out = flag_value(argc, argv, i, "--out");
     else if (a == "--jobs") {
       const double n = flag_number(argc, argv, i, "--jobs");
       if (n != std::floor(n) || n < 1 || n > 1024) throw InputError("--jobs", "must be a whole number 1-1024");
-      jobs = static_cast<int>(n);
-    }
-    else if (a.rfind("--", 0) == 0)
+      so.jobs = static_cast<int>(n);
+    } else if (a == "--shard") {  // K/N: part K of N
+      const std::string v = flag_value(argc, argv, i, "--shard");
+      char *end = nullptr, *end2 = nullptr;
+      const long k = std::strtol(v.c_str(), &end, 10);
+      const long n = *end == '/' ? std::strtol(end + 1, &end2, 10) : 0;
+      if (*end != '/' || end == v.c_str() || end2 == end + 1 || *end2 != '\0' || k < 1 || n < k || n > 100000)
+        throw InputError("--shard", "'" + v.substr(0, 40) + "' is not K/N with 1 <= K <= N <= 100000 (e.g. 3/16)");
+      so.shard = static_cast<int>(k);
+      so.shards = static_cast<int>(n);
+    } else if (a.rfind("--", 0) == 0)
       throw InputError(a, "unknown option (see simcar --help)");
     else if (path.empty())
       path = a;
@@ -240,7 +250,7 @@ int study(int argc, char** argv) {
   }
   if (path.empty()) throw InputError("STUDY.json", "simcar study needs a study file");
   if (out.empty()) throw InputError("--out", "simcar study needs --out DIR");
-  if (jobs < 0 || jobs > 1024) throw InputError("--jobs", "must be between 1 and 1024");
+  if (so.merge && (so.shards > 0 || so.resume)) throw InputError("--merge", "takes neither --shard nor --resume");
   const simcar::Study st = simcar::load_study(path);
   const bool tty = isatty(2) != 0;
   const auto start = std::chrono::steady_clock::now();
@@ -254,13 +264,30 @@ int study(int argc, char** argv) {
     if (done == total) std::fprintf(stderr, "\n");
   };
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  const int failed = simcar::run_study(st, dir.empty() ? "." : dir, out, jobs, progress, resume);
-  // the page is the command's (apps/simcar/report.cpp); the library writes the results
-  simcar::write_report(out, st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string());
+  // the lock is held until the page is written too
+  const simcar::StudyLock lock(out, so.shards > 0 ? so.shard : 0);
+  const simcar::StudyOutcome o = simcar::run_study(st, dir.empty() ? "." : dir, out, so, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("  done in %.1f s, %d failed; wrote %s/results.csv and %s/results.json\n", wall, failed, out.c_str(),
+  if (so.resume)
+    std::printf(
+        "  reused %d of %d runs, %d of %d limit searches and %d of %d sweeps (inputs unchanged); ran the rest\n",
+        o.runs_reused, o.runs, o.limits_reused, o.limits, o.sweeps_reused, o.sweeps);
+  if (so.shards > 0) {
+    // a part exits 0 when it is complete, failed runs or not (they are rows of the tables): the
+    // merge, which a scheduler starts only after every part succeeded, reports them
+    std::printf(
+        "  part %d of %d: %d runs, %d limit searches, %d sweeps done in %.1f s, %d failed; wrote "
+        "%s/shards/%d/manifest.json\n",
+        so.shard, so.shards, o.runs, o.limits, o.sweeps, wall, o.failed, out.c_str(), so.shard);
+    return 0;
+  }
+  // the page is the command's (apps/simcar/report.cpp); the library writes the results
+  simcar::write_report(
+      out, st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string());
+  if (so.merge) std::printf("  merged %d parts\n", o.parts);
+  std::printf("  done in %.1f s, %d failed; wrote %s/results.csv and %s/results.json\n", wall, o.failed, out.c_str(),
               out.c_str());
-  return failed == 0 ? 0 : 4;
+  return o.failed == 0 ? 0 : 4;
 }
 
 int limit(int argc, char** argv) {

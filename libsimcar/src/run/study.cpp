@@ -13,12 +13,22 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 
 #include "simcar/core/error.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/io/json.hpp"
 #include "simcar/core/units.hpp"
+#include "simcar/version.hpp"
 
 namespace simcar {
 
@@ -124,6 +134,7 @@ Study load_study(const std::string& path) {
   };
   Study st;
   st.name = text(j, "name", path, "study", fs::path(path).stem().string());
+  st.file = path;
   st.description = text(j, "description", path, "study");
   st.expected = text(j, "expected", path, "study");
   std::set<std::string> ids;
@@ -353,26 +364,6 @@ std::optional<RunResult> finished_run(const fs::path& summary, const Scenario& s
   return std::nullopt;
 }
 
-// a finished limit search read back from its limit.json (for --resume)
-std::optional<LimitResult> finished_limit(const fs::path& file, const LimitSearch& s, const json& expected) try {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  const json j = json::parse(in, nullptr, false);
-  if (j.is_discarded() || j.contains("error")) return std::nullopt;
-  for (const char* k : {"scenario", "set", "vary", "measure", "from", "to", "tol"})
-    if (!j.contains(k) || j.at(k) != expected.at(k)) return std::nullopt;
-  LimitResult r;
-  r.search = s;
-  if (!j.at("critical_value").is_null()) r.critical_value = j.at("critical_value").get<double>();
-  r.bracket_low = j.at("bracket").at(0);
-  r.bracket_high = j.at("bracket").at(1);
-  r.note = j.at("note");
-  for (const json& p : j.at("runs")) r.probes.push_back({p.at("value"), p.at("measure"), p.at("crossed")});
-  return r;
-} catch (const json::exception&) {
-  return std::nullopt;
-}
-
 }  // namespace
 
 std::string limit_json_text(const LimitResult& r) { return limit_json(r).dump(2) + "\n"; }
@@ -436,149 +427,704 @@ json sweep_json(const SweepResult& r) {
 }
 }  // namespace
 
-int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
-              const Progress& progress, bool resume) {
-  fs::create_directories(fs::path(out_dir) / "runs");
-  std::vector<BatchItem> items;
-  std::vector<std::string> load_errors(study.runs.size());
-  std::vector<bool> loaded(study.runs.size(), false);
-  for (std::size_t i = 0; i < study.runs.size(); ++i) {
-    const StudyRun& r = study.runs[i];
-    BatchItem item;
-    try {
-      item.scenario = scenario_of(study_dir, r.scenario_path, r.set);
-      loaded[i] = true;
-    } catch (const InputError& e) {
-      load_errors[i] = e.what();
-    }
-    item.options.out_dir = (fs::path(out_dir) / "runs" / r.id).string();
-    items.push_back(item);
-  }
-  // the runs that loaded and (with resume) have not finished before; a scenario that does not
-  // load is a failed row, not an abort
-  std::vector<BatchResult> results(items.size());
-  std::vector<BatchItem> to_run;
-  std::vector<std::size_t> where;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (!loaded[i]) continue;
-    if (resume)
-      if (auto r = finished_run(fs::path(items[i].options.out_dir) / "summary.json", items[i].scenario)) {
-        results[i].ok = true;
-        results[i].run = *r;
-        continue;
-      }
-    to_run.push_back(items[i]);
-    where.push_back(i);
-  }
-  const auto done = run_batch(to_run, jobs, progress);
-  for (std::size_t k = 0; k < done.size(); ++k) results[where[k]] = done[k];
-  for (std::size_t i = 0; i < items.size(); ++i)
-    if (!loaded[i]) results[i].error = load_errors[i];
+// ---- content hashes ------------------------------------------------------------------------
 
-  // limit searches, in parallel with each other (each is a sequence of runs)
-  std::vector<LimitResult> limits(study.limits.size());
-  std::vector<std::string> limit_errors(study.limits.size());
-  parallel_for(static_cast<int>(study.limits.size()), jobs, [&](int k) {
+namespace {
+std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return "(no file " + p.string() + ")";
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+}  // namespace
+
+std::string sha256_hex(const std::string& bytes) {
+  // FIPS 180-4 §4.2.2 (constants), §5.3.3 (initial value), §6.2.2 (the computation)
+  static const std::uint32_t k[64] = {
+      0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
+      0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
+      0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
+      0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
+      0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
+      0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
+      0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+      0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
+  std::uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+  std::string m = bytes;
+  const std::uint64_t bits = static_cast<std::uint64_t>(bytes.size()) * 8u;
+  m += static_cast<char>(0x80);
+  while (m.size() % 64 != 56) m += '\0';
+  for (int i = 7; i >= 0; --i) m += static_cast<char>((bits >> (8 * i)) & 0xffu);
+  for (std::size_t off = 0; off < m.size(); off += 64) {
+    std::uint32_t w[64];
+    for (int t = 0; t < 16; ++t) {
+      w[t] = 0;
+      for (int b = 0; b < 4; ++b)
+        w[t] = (w[t] << 8) | static_cast<std::uint8_t>(m[off + static_cast<std::size_t>(4 * t + b)]);
+    }
+    for (int t = 16; t < 64; ++t) {
+      const std::uint32_t s0 = rotr(w[t - 15], 7) ^ rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
+      const std::uint32_t s1 = rotr(w[t - 2], 17) ^ rotr(w[t - 2], 19) ^ (w[t - 2] >> 10);
+      w[t] = w[t - 16] + s0 + w[t - 7] + s1;
+    }
+    std::uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], hh = h[7];
+    for (int t = 0; t < 64; ++t) {
+      const std::uint32_t t1 = hh + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + k[t] + w[t];
+      const std::uint32_t t2 = (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
+      hh = g;
+      g = f;
+      f = e;
+      e = d + t1;
+      d = c;
+      c = b;
+      b = a;
+      a = t1 + t2;
+    }
+    h[0] += a, h[1] += b, h[2] += c, h[3] += d, h[4] += e, h[5] += f, h[6] += g, h[7] += hh;
+  }
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (std::uint32_t v : h)
+    for (int s = 28; s >= 0; s -= 4) out += hex[(v >> s) & 0xfu];
+  return out;
+}
+
+// ---- the lock of an output folder ------------------------------------------------------------
+
+namespace {
+
+struct Holder {
+  long pid = 0;
+  std::string host;
+};
+
+std::string this_host() {
+  char name[256] = {0};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown-host";
+  return name;
+}
+
+std::optional<Holder> read_lock(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return std::nullopt;
+  Holder h;
+  if (!(in >> h.pid >> h.host)) h = {};
+  return h;
+}
+
+enum class LockState { ours, alive, stale };
+
+// a process of another host cannot be asked: its lock counts as alive
+LockState state_of(const Holder& h) {
+  if (h.pid <= 0) return LockState::stale;  // not a lock simcar wrote
+  if (h.host != this_host()) return LockState::alive;
+  if (h.pid == static_cast<long>(getpid())) return LockState::ours;
+  if (kill(static_cast<pid_t>(h.pid), 0) != 0 && errno == ESRCH) return LockState::stale;
+  return LockState::alive;
+}
+
+[[noreturn]] void refuse(const fs::path& lock, const std::string& out_dir, const Holder& h) {
+  throw InputError(lock.string(), out_dir + " is in use by process " + std::to_string(h.pid) + " on " + h.host +
+                                      ": two studies may not write to one output folder (wait for it to end, or "
+                                      "remove this file if that process is gone)");
+}
+
+}  // namespace
+
+StudyLock::StudyLock(const std::string& out_dir, int shard) {
+  const fs::path dir(out_dir);
+  const fs::path whole = dir / ".simcar.lock";
+  const fs::path mine = shard > 0 ? dir / "shards" / std::to_string(shard) / ".simcar.lock" : whole;
+  path_ = mine.string();
+  std::error_code ec;
+  fs::create_directories(mine.parent_path(), ec);
+  if (ec) throw OutputError(mine.parent_path().string() + ": cannot create the folder (" + ec.message() + ")");
+  // the other kind of lock: a part may not start during a whole study or a merge, nor these
+  // during a part (checked, not taken)
+  if (shard > 0) {
+    if (const auto h = read_lock(whole); h && state_of(*h) == LockState::alive) refuse(whole, out_dir, *h);
+  } else if (fs::is_directory(dir / "shards", ec)) {
+    for (const auto& e : fs::directory_iterator(dir / "shards", ec))
+      if (const auto h = read_lock(e.path() / ".simcar.lock"); h && state_of(*h) == LockState::alive)
+        refuse(e.path() / ".simcar.lock", out_dir, *h);
+  }
+  // written whole under a temporary name, then linked to the lock's name: the lock appears with
+  // its holder in it, and link fails if the name exists
+  const std::string tmp = path_ + "." + std::to_string(getpid()) + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::trunc);
+    o << getpid() << ' ' << this_host() << '\n';
+    o.close();
+    if (!o) throw OutputError(tmp + ": cannot write the lock");
+  }
+  bool ours = false;
+  for (int attempt = 0; attempt < 5 && !owned_ && !ours; ++attempt) {
+    if (::link(tmp.c_str(), path_.c_str()) == 0) {
+      owned_ = true;
+      break;
+    }
+    const int err = errno;
+    if (err != EEXIST) {
+      fs::remove(tmp, ec);
+      throw OutputError(path_ + ": cannot create the lock (" + std::strerror(err) + ")");
+    }
+    const auto h = read_lock(mine);
+    if (!h) continue;  // released meanwhile: try again
+    switch (state_of(*h)) {
+      case LockState::ours: ours = true; break;
+      case LockState::alive: fs::remove(tmp, ec); refuse(mine, out_dir, *h);
+      case LockState::stale:
+        std::fprintf(stderr, "simcar: %s: taking over the lock of process %ld, which is no longer running\n",
+                     path_.c_str(), h->pid);
+        fs::remove(mine, ec);
+        break;
+    }
+  }
+  fs::remove(tmp, ec);
+  if (!owned_ && !ours) throw OutputError(path_ + ": cannot take the lock");
+}
+
+StudyLock::~StudyLock() {
+  if (!owned_) return;
+  std::error_code ec;
+  fs::remove(path_, ec);
+}
+
+// ---- the parts of a study and their costs ---------------------------------------------------------
+
+std::vector<int> assign_parts(const std::vector<double>& costs, int parts) {
+  if (parts < 1) throw InputError("--shard", "the number of parts must be at least 1");
+  std::vector<std::size_t> order(costs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
+  std::vector<double> load(static_cast<std::size_t>(parts), 0.0);
+  std::vector<int> out(costs.size(), 1);
+  for (std::size_t i : order) {
+    const auto least = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    load[least] += costs[i];
+    out[i] = static_cast<int>(least) + 1;
+  }
+  return out;
+}
+
+namespace {
+
+// a run's expected cost: its simulated time, s (each step costs about the same)
+double run_cost(const Scenario& s) try {
+  const track::Geometry g(track_spec(s, s.vehicle));
+  const double car_length = 2.0 * (s.vehicle.half_wheelbase + s.vehicle.truck_semi_spacing);
+  const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : car_length;
+  return (g.length() + run_out) / units::mph_to_in_s(s.speed_mph);
+} catch (const std::exception&) {  // fails when it runs: cheap
+  return 0.0;
+}
+
+// the probes find_limit makes when the search brackets a crossing
+double limit_probes(const LimitSearch& l) {
+  const double floor = 1e-9 * std::max({std::fabs(l.from), std::fabs(l.to), 1.0});
+  const double range = std::fabs(l.to - l.from), tol = std::max(l.tol, floor);
+  return 2.0 + (range > tol ? std::min(200.0, std::ceil(std::log2(range / tol))) : 0.0);
+}
+
+// everything a study's parts, merge and resume need to know of its items, computed once
+struct Plan {
+  std::vector<BatchItem> runs;
+  std::vector<bool> loaded;
+  std::vector<std::string> load_errors;
+  std::vector<std::string> run_hash, limit_hash, sweep_hash;  ///< "" when the scenario does not load
+  std::vector<double> costs;                                  ///< runs, limits, sweeps
+};
+
+std::string inputs_hash(const std::string& definition, const Scenario& s) {
+  std::string text = std::string("simcar ") + version_string() + "\n" + definition + "\n" + to_json_string(s);
+  if (!s.track.geometry_file.empty()) text += "\n" + file_bytes(s.track.geometry_file);
+  return sha256_hex(text);
+}
+
+json set_json(const std::vector<std::pair<std::string, std::string>>& set) {
+  json j = json::object();
+  for (const auto& [k, v] : set) j[k] = json::parse(v);
+  return j;
+}
+
+std::string limit_definition(const LimitSearch& l) {
+  return json{{"limit", l.id},
+              {"scenario", l.scenario_path},
+              {"set", set_json(l.set)},
+              {"vary", l.vary},
+              {"measure", l.measure},
+              {"from", l.from},
+              {"to", l.to},
+              {"tol", l.tol}}
+      .dump();
+}
+
+std::string sweep_definition(const Sweep& w) {
+  return json{
+      {"sweep", w.id}, {"scenario", w.scenario_path}, {"set", set_json(w.set)}, {"vary", w.vary}, {"values", w.values}}
+      .dump();
+}
+
+Plan make_plan(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs) {
+  Plan p;
+  const std::size_t n = study.runs.size(), nl = study.limits.size(), nw = study.sweeps.size();
+  p.runs.resize(n);
+  p.loaded.assign(n, false);
+  p.load_errors.resize(n);
+  p.run_hash.resize(n);
+  p.limit_hash.resize(nl);
+  p.sweep_hash.resize(nw);
+  p.costs.assign(n + nl + nw, 0.0);
+  parallel_for(static_cast<int>(n + nl + nw), jobs, [&](int k) {
     const auto i = static_cast<std::size_t>(k);
     try {
-      if (resume) {
-        LimitResult blank;
-        blank.search = study.limits[i];
-        const fs::path file = fs::path(out_dir) / "limits" / study.limits[i].id / "limit.json";
-        if (auto r = finished_limit(file, study.limits[i], limit_json(blank))) {
-          limits[i] = *r;
-          return;
-        }
+      if (i < n) {
+        const StudyRun& r = study.runs[i];
+        p.runs[i].options.out_dir = (fs::path(out_dir) / "runs" / r.id).string();
+        p.runs[i].scenario = scenario_of(study_dir, r.scenario_path, r.set);
+        p.loaded[i] = true;
+        p.run_hash[i] = inputs_hash("run", p.runs[i].scenario);
+        p.costs[i] = run_cost(p.runs[i].scenario);
+      } else if (i < n + nl) {
+        const LimitSearch& l = study.limits[i - n];
+        const Scenario s = scenario_of(study_dir, l.scenario_path, l.set);
+        p.limit_hash[i - n] = inputs_hash(limit_definition(l), s);
+        p.costs[i] = run_cost(s) * limit_probes(l);
+      } else {
+        const Sweep& w = study.sweeps[i - n - nl];
+        const Scenario s = scenario_of(study_dir, w.scenario_path, w.set);
+        p.sweep_hash[i - n - nl] = inputs_hash(sweep_definition(w), s);
+        p.costs[i] = run_cost(s) * static_cast<double>(2 * w.values.size() - 1);
       }
-      limits[i] = find_limit(study.limits[i], study_dir);
-    } catch (const std::exception& e) {
-      limits[i].search = study.limits[i];
-      limit_errors[i] = e.what();
+    } catch (const std::exception& e) {  // a scenario that does not load: a failed row, not an abort
+      if (i < n) p.load_errors[i] = e.what();
     }
   });
+  return p;
+}
 
-  // sweeps, in parallel with each other (each is a sequence of runs)
-  std::vector<SweepResult> sweeps(study.sweeps.size());
-  parallel_for(static_cast<int>(study.sweeps.size()), jobs, [&](int k) {
-    sweeps[static_cast<std::size_t>(k)] = run_sweep(study.sweeps[static_cast<std::size_t>(k)], study_dir);
-  });
+std::string hash_of_study(const Study& study, const std::string& study_dir, const Plan& p) {
+  std::string text = std::string("simcar ") + version_string() + "\n";
+  if (!study.file.empty()) text += "study\n" + file_bytes(study.file) + "\n";
+  std::set<std::string> seen;
+  const auto scenario_file = [&](const std::string& path) {
+    if (path.empty() || !seen.insert(path).second) return;
+    const fs::path file = fs::path(study_dir) / path;
+    const std::string bytes = file_bytes(file);
+    text += "scenario " + path + "\n" + bytes + "\n";
+    // the files a scenario names: its vehicle and its track geometry (relative to its folder)
+    const json j = json::parse(bytes, nullptr, false);
+    if (!j.is_object()) return;
+    std::vector<std::string> named;
+    if (j.contains("vehicle") && j.at("vehicle").is_string()) named.push_back(j.at("vehicle"));
+    if (j.contains("track") && j.at("track").is_object() && j.at("track").contains("geometry_file") &&
+        j.at("track").at("geometry_file").is_string())
+      named.push_back(j.at("track").at("geometry_file"));
+    for (const auto& f : named) {
+      const fs::path nf = fs::path(f).is_relative() ? file.parent_path() / f : fs::path(f);
+      text += "file " + f + "\n" + file_bytes(nf) + "\n";
+    }
+  };
+  for (const auto& r : study.runs) scenario_file(r.scenario_path);
+  for (const auto& l : study.limits) scenario_file(l.scenario_path);
+  for (const auto& w : study.sweeps) scenario_file(w.scenario_path);
+  for (std::size_t i = 0; i < study.runs.size(); ++i) text += "run " + study.runs[i].id + " " + p.run_hash[i] + "\n";
+  for (std::size_t i = 0; i < study.limits.size(); ++i)
+    text += "limit " + study.limits[i].id + " " + p.limit_hash[i] + "\n";
+  for (std::size_t i = 0; i < study.sweeps.size(); ++i)
+    text += "sweep " + study.sweeps[i].id + " " + p.sweep_hash[i] + "\n";
+  return sha256_hex(text);
+}
 
-  // results.csv and results.json
+}  // namespace
+
+std::vector<double> study_costs(const Study& study, const std::string& study_dir) {
+  return make_plan(study, study_dir, "", 0).costs;
+}
+
+std::vector<int> study_parts(const Study& study, const std::string& study_dir, int shards) {
+  return assign_parts(study_costs(study, study_dir), shards);
+}
+
+std::string study_hash(const Study& study, const std::string& study_dir) {
+  return hash_of_study(study, study_dir, make_plan(study, study_dir, "", 0));
+}
+
+// ---- running, resuming and merging ----------------------------------------------------------------
+
+namespace {
+
+// every item's record: DIR/<runs|limits|sweeps>/<id>/study-row.json, its inputs hash and its
+// row of the tables, written when it finishes
+fs::path record_path(const std::string& out_dir, const char* kind, const std::string& id) {
+  return fs::path(out_dir) / kind / id / "study-row.json";
+}
+
+void write_record(const fs::path& path, const std::string& hash, bool ok, const json& row,
+                  const std::string& csv = "") {
+  fs::create_directories(path.parent_path());
+  json rec = {{"inputs_sha256", hash}, {"ok", ok}, {"row", row}};
+  if (!csv.empty()) rec["csv"] = csv;
+  io::write_file_whole(path.string(), rec.dump() + "\n");
+}
+
+// the record, if it is whole and was made from these inputs
+std::optional<json> read_record(const fs::path& path, const std::string& hash) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  json j = json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("inputs_sha256") || j.at("inputs_sha256") != hash ||
+      !j.contains("row") || !j.contains("ok") || !j.at("ok").is_boolean())
+    return std::nullopt;
+  return j;
+}
+
+std::vector<std::string> varied_fields(const Study& study) {
   std::vector<std::string> varied;
   for (const auto& r : study.runs)
     for (const auto& [k, v] : r.set)
       if (std::find(varied.begin(), varied.end(), k) == varied.end()) varied.push_back(k);
+  return varied;
+}
+
+// a run's row of results.csv (with its newline) and of results.json
+std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, const std::vector<std::string>& varied) {
+  const output::MeasureTracker names;
+  std::ostringstream csv;
+  const std::string status = !b.ok ? "failed" : b.run.stats.derailment.occurred ? "derailed" : "ok";
+  std::map<std::string, std::string> vals;
+  for (const auto& [k, v] : r.set) vals[k] = format_value(v);
+  csv << csv_field(r.id) << ',' << status;
+  for (const auto& k : varied) csv << ',' << csv_field(vals.count(k) ? vals[k] : "");
+  json jr = {{"id", r.id}, {"status", status}, {"scenario", r.scenario_path}};
+  jr["set"] = set_json(r.set);
+  if (b.ok) {
+    csv << ',' << num(b.run.peak_axle1_left_force_lbf);
+    json jm = json::object();
+    for (const auto& m : b.run.measures) {
+      csv << ',' << num(m.peak) << ',' << (m.crossed ? "true" : "false") << ',' << num(m.peak_at_ft);
+      jm[m.name] = {{"value", m.peak}, {"crossed", m.crossed}, {"at_ft", m.peak_at_ft}};
+    }
+    const auto& dr = b.run.stats.derailment;
+    csv << ',' << (dr.occurred ? num(units::in_to_ft(dr.distance)) : "") << ",\n";
+    jr["wall_time_s"] = b.run.wall_time_s;
+    jr["peak_axle1_left_lateral_force_lbf"] = b.run.peak_axle1_left_force_lbf;
+    jr["measures"] = jm;
+    jr["derailed_at_ft"] = dr.occurred ? json(units::in_to_ft(dr.distance)) : json(nullptr);
+    jr["name"] = b.run.scenario.name;
+    jr["description"] = b.run.scenario.description;
+  } else {
+    csv << ',';
+    for (std::size_t k = 0; k < names.measures().size(); ++k) csv << ",,,";
+    csv << ',' << csv_field(b.error) << '\n';
+    jr["error"] = b.error;
+  }
+  return {csv.str(), jr};
+}
+
+// results.csv, results.json and every limit.json from the rows; returns the failed runs and
+// limit searches
+int write_tables(const Study& study, const std::string& out_dir, const std::vector<std::string>& run_csv,
+                 const std::vector<json>& run_rows, const std::vector<json>& limit_rows,
+                 const std::vector<json>& sweep_rows) {
   const output::MeasureTracker names;
   std::ostringstream csv;
   csv << "id,status";
-  for (const auto& k : varied) csv << ',' << csv_field(k);
+  for (const auto& k : varied_fields(study)) csv << ',' << csv_field(k);
   csv << ",peak_axle1_left_lateral_force_lbf";
   for (const auto& m : names.measures()) csv << ',' << m.name << ',' << m.name << "_crossed," << m.name << "_at_ft";
   csv << ",derailed_at_ft,error\n";
-  json runs = json::array();
   int failed = 0;
-  for (std::size_t i = 0; i < study.runs.size(); ++i) {
-    const StudyRun& r = study.runs[i];
-    const BatchResult& b = results[i];
-    const std::string status = !b.ok ? "failed" : b.run.stats.derailment.occurred ? "derailed" : "ok";
-    if (!b.ok) ++failed;
-    std::map<std::string, std::string> vals;
-    for (const auto& [k, v] : r.set) vals[k] = format_value(v);
-    csv << csv_field(r.id) << ',' << status;
-    for (const auto& k : varied) csv << ',' << csv_field(vals.count(k) ? vals[k] : "");
-    json jr = {{"id", r.id}, {"status", status}, {"scenario", r.scenario_path}};
-    json set = json::object();
-    for (const auto& [k, v] : r.set) set[k] = json::parse(v);
-    jr["set"] = set;
-    if (b.ok) {
-      csv << ',' << num(b.run.peak_axle1_left_force_lbf);
-      json jm = json::object();
-      for (const auto& m : b.run.measures) {
-        csv << ',' << num(m.peak) << ',' << (m.crossed ? "true" : "false") << ',' << num(m.peak_at_ft);
-        jm[m.name] = {{"value", m.peak}, {"crossed", m.crossed}, {"at_ft", m.peak_at_ft}};
-      }
-      const auto& dr = b.run.stats.derailment;
-      csv << ',' << (dr.occurred ? num(units::in_to_ft(dr.distance)) : "") << ",\n";
-      jr["wall_time_s"] = b.run.wall_time_s;
-      jr["peak_axle1_left_lateral_force_lbf"] = b.run.peak_axle1_left_force_lbf;
-      jr["measures"] = jm;
-      jr["derailed_at_ft"] = dr.occurred ? json(units::in_to_ft(dr.distance)) : json(nullptr);
-      jr["name"] = b.run.scenario.name;
-      jr["description"] = b.run.scenario.description;
-    } else {
-      csv << ',';
-      for (std::size_t k = 0; k < names.measures().size(); ++k) csv << ",,,";
-      csv << ',' << csv_field(b.error) << '\n';
-      jr["error"] = b.error;
-    }
-    runs.push_back(jr);
+  json runs = json::array();
+  for (std::size_t i = 0; i < run_rows.size(); ++i) {
+    csv << run_csv[i];
+    failed += run_rows[i].at("status") == "failed";
+    runs.push_back(run_rows[i]);
   }
   json jl = json::array();
-  fs::create_directories(fs::path(out_dir) / "limits");
-  for (std::size_t i = 0; i < limits.size(); ++i) {
-    json l = limit_json(limits[i]);
-    if (!limit_errors[i].empty()) {
-      l["error"] = limit_errors[i];
-      ++failed;
-    }
-    fs::create_directories(fs::path(out_dir) / "limits" / limits[i].search.id);
-    io::write_file_whole((fs::path(out_dir) / "limits" / limits[i].search.id / "limit.json").string(), l.dump(2) + "\n");
-    jl.push_back(l);
+  for (std::size_t i = 0; i < limit_rows.size(); ++i) {
+    failed += limit_rows[i].contains("error");
+    const fs::path dir = fs::path(out_dir) / "limits" / study.limits[i].id;
+    fs::create_directories(dir);
+    io::write_file_whole((dir / "limit.json").string(), limit_rows[i].dump(2) + "\n");
+    jl.push_back(limit_rows[i]);
   }
   io::write_file_whole((fs::path(out_dir) / "results.csv").string(), csv.str());
-  json js = json::array();
   // a sweep point that fails (the car leaving the model's range on a branch) is a result of the
   // sweep, recorded with its message; the study's count of failures is of runs and limits
-  for (const auto& sw : sweeps) js.push_back(sweep_json(sw));
-  io::write_file_whole((fs::path(out_dir) / "results.json").string(),
-                   json{{"study", study.name},
-                        {"description", study.description},
-                        {"runs", runs},
-                        {"limits", jl},
-                        {"sweeps", js}}
-                           .dump(2) +
-                       "\n");
+  json js = json::array();
+  for (const auto& w : sweep_rows) js.push_back(w);
+  io::write_file_whole(
+      (fs::path(out_dir) / "results.json").string(),
+      json{{"study", study.name}, {"description", study.description}, {"runs", runs}, {"limits", jl}, {"sweeps", js}}
+              .dump(2) +
+          "\n");
   return failed;
+}
+
+fs::path manifest_path(const std::string& out_dir, int shard) {
+  return fs::path(out_dir) / "shards" / std::to_string(shard) / "manifest.json";
+}
+
+// the ids and inputs hashes of one part's items, as its manifest lists them
+json part_items(const Study& study, const Plan& p, const std::vector<int>& part, int shard) {
+  const std::size_t n = study.runs.size(), nl = study.limits.size();
+  json runs = json::array(), limits = json::array(), sweeps = json::array();
+  for (std::size_t i = 0; i < part.size(); ++i) {
+    if (part[i] != shard) continue;
+    if (i < n)
+      runs.push_back({study.runs[i].id, p.run_hash[i]});
+    else if (i < n + nl)
+      limits.push_back({study.limits[i - n].id, p.limit_hash[i - n]});
+    else
+      sweeps.push_back({study.sweeps[i - n - nl].id, p.sweep_hash[i - n - nl]});
+  }
+  return {{"runs", runs}, {"limits", limits}, {"sweeps", sweeps}};
+}
+
+[[noreturn]] void bad_part(const std::string& out_dir, int k, const std::string& msg) {
+  throw InputError((fs::path(out_dir) / "shards" / std::to_string(k)).string(), msg);
+}
+
+StudyOutcome merge_parts(const Study& study, const std::string& study_dir, const std::string& out_dir, const Plan& p) {
+  const std::size_t n = study.runs.size(), nl = study.limits.size(), nw = study.sweeps.size();
+  const auto read_manifest = [&](int k) {
+    std::ifstream in(manifest_path(out_dir, k));
+    if (!in)
+      bad_part(out_dir, k,
+               "part " + std::to_string(k) +
+                   " has no manifest.json: it has not finished (run simcar study with --shard " + std::to_string(k) +
+                   "/N, or --resume it)");
+    const json j = json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("shards") || !j.at("shards").is_number_integer())
+      bad_part(out_dir, k, "manifest.json is damaged: run the part again");
+    return j;
+  };
+  const json first = read_manifest(1);
+  const int shards = first.at("shards").get<int>();
+  if (shards < 1) bad_part(out_dir, 1, "manifest.json names no parts");
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(out_dir) / "shards", ec)) {
+    const std::string name = e.path().filename().string();
+    const bool number =
+        !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!number || name.size() > 9 || std::stoi(name) < 1 || std::stoi(name) > shards)
+      throw InputError(e.path().string(), "is not one of the " + std::to_string(shards) +
+                                              " parts the manifests name (left from another sharding? remove it)");
+  }
+  const std::vector<int> part = assign_parts(p.costs, shards);
+  const std::string hash = hash_of_study(study, study_dir, p);
+  for (int k = 1; k <= shards; ++k) {
+    const json m = read_manifest(k);
+    if (m.at("shards") != shards)
+      bad_part(out_dir, k,
+               "was made as one of " + m.at("shards").dump() + " parts, part 1 as one of " + std::to_string(shards));
+    if (m.value("study_sha256", "") != hash)
+      bad_part(out_dir, k,
+               "was made from another study, other scenario or vehicle files or another simcar (its "
+               "study_sha256 " +
+                   m.value("study_sha256", "?").substr(0, 16) + "... is not this study's " + hash.substr(0, 16) +
+                   "...): run the part again");
+    if (m.value("complete", false) != true || m.value("items", json()) != part_items(study, p, part, k))
+      bad_part(out_dir, k,
+               "does not hold the runs this study assigns to part " + std::to_string(k) + ": run the part again");
+  }
+  const auto need = [&](const char* kind, const std::string& id, const std::string& h, int k) {
+    auto rec = read_record(record_path(out_dir, kind, id), h);
+    if (!rec)
+      bad_part(out_dir, k, std::string(kind) + "/" + id + "/study-row.json is missing or was made from other inputs");
+    return *rec;
+  };
+  std::vector<std::string> run_csv(n);
+  std::vector<json> run_rows(n), limit_rows(nl), sweep_rows(nw);
+  for (std::size_t i = 0; i < n; ++i) {
+    const json rec = need("runs", study.runs[i].id, p.run_hash[i], part[i]);
+    run_rows[i] = rec.at("row");
+    run_csv[i] = rec.value("csv", "");
+  }
+  for (std::size_t i = 0; i < nl; ++i)
+    limit_rows[i] = need("limits", study.limits[i].id, p.limit_hash[i], part[n + i]).at("row");
+  for (std::size_t i = 0; i < nw; ++i)
+    sweep_rows[i] = need("sweeps", study.sweeps[i].id, p.sweep_hash[i], part[n + nl + i]).at("row");
+  StudyOutcome o;
+  o.failed = write_tables(study, out_dir, run_csv, run_rows, limit_rows, sweep_rows);
+  o.runs = o.runs_reused = static_cast<int>(n);
+  o.limits = o.limits_reused = static_cast<int>(nl);
+  o.sweeps = o.sweeps_reused = static_cast<int>(nw);
+  o.parts = shards;
+  return o;
+}
+
+}  // namespace
+
+StudyOutcome run_study(const Study& study, const std::string& study_dir, const std::string& out_dir,
+                       const StudyOptions& opt, const Progress& progress) {
+  if (opt.shards < 0 || (opt.shards > 0 && (opt.shard < 1 || opt.shard > opt.shards)) ||
+      (opt.shards == 0 && opt.shard != 0))
+    throw InputError("--shard", std::to_string(opt.shard) + "/" + std::to_string(opt.shards) +
+                                    " is not a part K/N with 1 <= K <= N");
+  if (opt.merge && opt.shards > 0) throw InputError("--merge", "merges every part: it takes no --shard");
+  const StudyLock lock(out_dir, opt.shards > 0 ? opt.shard : 0);
+  fs::create_directories(fs::path(out_dir) / "runs");
+  const Plan p = make_plan(study, study_dir, out_dir, opt.jobs);
+  if (opt.merge) return merge_parts(study, study_dir, out_dir, p);
+
+  const std::size_t n = study.runs.size(), nl = study.limits.size(), nw = study.sweeps.size();
+  const std::vector<int> part = opt.shards > 0 ? assign_parts(p.costs, opt.shards) : std::vector<int>(n + nl + nw, 0);
+  const auto mine = [&](std::size_t i) { return part[i] == opt.shard; };
+  if (opt.shards > 0) fs::remove(manifest_path(out_dir, opt.shard));  // the part is not complete until it ends
+
+  StudyOutcome o;
+  std::mutex guard;
+  std::string write_error;  // the first record that could not be written
+  const auto keep = [&](const std::function<void()>& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      const std::lock_guard<std::mutex> l(guard);
+      if (write_error.empty()) write_error = e.what();
+    }
+  };
+
+  // the runs: read back (with resume) or run; a scenario that does not load is a failed row
+  const std::vector<std::string> varied = varied_fields(study);
+  std::vector<std::string> run_csv(n);
+  std::vector<json> run_rows(n);
+  std::vector<std::size_t> to_run;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!mine(i)) continue;
+    ++o.runs;
+    const fs::path rec_file = record_path(out_dir, "runs", study.runs[i].id);
+    if (!p.loaded[i]) {
+      BatchResult b;
+      b.error = p.load_errors[i];
+      std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied);
+      keep([&] { write_record(rec_file, "", false, run_rows[i], run_csv[i]); });
+      continue;
+    }
+    if (opt.resume)
+      if (auto rec = read_record(rec_file, p.run_hash[i]); rec && rec->at("ok") == true) {
+        // the record is written after the run's files: its summary must still be there, whole
+        if (finished_run(fs::path(p.runs[i].options.out_dir) / "summary.json", p.runs[i].scenario)) {
+          run_rows[i] = rec->at("row");
+          run_csv[i] = rec->value("csv", "");
+          ++o.runs_reused;
+          continue;
+        }
+      }
+    to_run.push_back(i);
+  }
+  int done = 0, failed_runs = 0;
+  const int total = static_cast<int>(to_run.size());
+  parallel_for(total, opt.jobs, [&](int k) {
+    const std::size_t i = to_run[static_cast<std::size_t>(k)];
+    const fs::path rec_file = record_path(out_dir, "runs", study.runs[i].id);
+    std::error_code ec;
+    fs::remove(rec_file, ec);
+    BatchResult b;
+    try {
+      b.run = run_scenario(p.runs[i].scenario, p.runs[i].options);
+      b.ok = true;
+    } catch (const std::exception& e) {
+      b.error = e.what();
+    }
+    std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied);
+    keep([&] { write_record(rec_file, p.run_hash[i], b.ok, run_rows[i], run_csv[i]); });
+    const std::lock_guard<std::mutex> l(guard);
+    ++done;
+    if (!b.ok) ++failed_runs;
+    if (progress) progress(done, total, failed_runs);
+  });
+
+  // limit searches, in parallel with each other (each is a sequence of runs)
+  std::vector<json> limit_rows(nl);
+  std::vector<std::size_t> my_limits;
+  for (std::size_t i = 0; i < nl; ++i)
+    if (mine(n + i)) my_limits.push_back(i);
+  o.limits = static_cast<int>(my_limits.size());
+  parallel_for(static_cast<int>(my_limits.size()), opt.jobs, [&](int k) {
+    const std::size_t i = my_limits[static_cast<std::size_t>(k)];
+    const fs::path rec_file = record_path(out_dir, "limits", study.limits[i].id);
+    if (opt.resume)
+      if (auto rec = read_record(rec_file, p.limit_hash[i]); rec && rec->at("ok") == true) {
+        limit_rows[i] = rec->at("row");
+        const std::lock_guard<std::mutex> l(guard);
+        ++o.limits_reused;
+        return;
+      }
+    std::error_code ec;
+    fs::remove(rec_file, ec);
+    json l;
+    bool ok = true;
+    try {
+      l = limit_json(find_limit(study.limits[i], study_dir));
+    } catch (const std::exception& e) {
+      LimitResult blank;
+      blank.search = study.limits[i];
+      l = limit_json(blank);
+      l["error"] = e.what();
+      ok = false;
+    }
+    limit_rows[i] = l;
+    keep([&] {
+      fs::create_directories(rec_file.parent_path());
+      io::write_file_whole((rec_file.parent_path() / "limit.json").string(), l.dump(2) + "\n");
+      write_record(rec_file, p.limit_hash[i], ok, l);
+    });
+  });
+
+  // sweeps, in parallel with each other (each is a sequence of runs)
+  std::vector<json> sweep_rows(nw);
+  std::vector<std::size_t> my_sweeps;
+  for (std::size_t i = 0; i < nw; ++i)
+    if (mine(n + nl + i)) my_sweeps.push_back(i);
+  o.sweeps = static_cast<int>(my_sweeps.size());
+  parallel_for(static_cast<int>(my_sweeps.size()), opt.jobs, [&](int k) {
+    const std::size_t i = my_sweeps[static_cast<std::size_t>(k)];
+    const fs::path rec_file = record_path(out_dir, "sweeps", study.sweeps[i].id);
+    if (opt.resume)
+      if (auto rec = read_record(rec_file, p.sweep_hash[i])) {
+        sweep_rows[i] = rec->at("row");
+        const std::lock_guard<std::mutex> l(guard);
+        ++o.sweeps_reused;
+        return;
+      }
+    try {
+      sweep_rows[i] = sweep_json(run_sweep(study.sweeps[i], study_dir));
+    } catch (const std::exception& e) {  // a scenario that does not load: every point failed
+      SweepResult r;
+      r.sweep = study.sweeps[i];
+      sweep_rows[i] = sweep_json(r);
+      sweep_rows[i]["error"] = e.what();
+    }
+    keep([&] { write_record(rec_file, p.sweep_hash[i], true, sweep_rows[i]); });
+  });
+  if (!write_error.empty()) throw OutputError(write_error);
+
+  if (opt.shards > 0) {  // a part: its manifest, written last, says it is complete
+    for (std::size_t i = 0; i < n; ++i)
+      if (mine(i)) o.failed += run_rows[i].at("status") == "failed";
+    for (std::size_t i : my_limits) o.failed += limit_rows[i].contains("error");
+    const json m = {{"study", study.name},        {"study_sha256", hash_of_study(study, study_dir, p)},
+                    {"simcar", version_string()}, {"shard", opt.shard},
+                    {"shards", opt.shards},       {"complete", true},
+                    {"failed", o.failed},         {"items", part_items(study, p, part, opt.shard)}};
+    io::write_file_whole(manifest_path(out_dir, opt.shard).string(), m.dump(1) + "\n");
+    return o;
+  }
+  o.failed = write_tables(study, out_dir, run_csv, run_rows, limit_rows, sweep_rows);
+  return o;
+}
+
+int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
+              const Progress& progress, bool resume) {
+  StudyOptions o;
+  o.jobs = jobs;
+  o.resume = resume;
+  return run_study(study, study_dir, out_dir, o, progress).failed;
 }
 
 std::array<AxleSteady, 4> steady_curving(const Scenario& s) {

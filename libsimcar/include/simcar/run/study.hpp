@@ -74,6 +74,8 @@ SweepResult run_sweep(const Sweep& sweep, const std::string& base_dir = ".");
 
 struct Study {
   std::string name, description;
+  /// The study file it was read from ("" when built in code): part of the study's content hash.
+  std::string file;
   /// The expected file of stated results (run/expected.hpp), relative to the study file; "" none.
   std::string expected;
   std::vector<StudyRun> runs;  ///< the list, then the grids expanded
@@ -112,13 +114,84 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = 
 std::string limit_json_text(const LimitResult& r);
 
 /// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json;
-/// the `simcar study` command adds report.html). jobs <= 0: all cores. Returns the number of failed runs and limit searches.
-/// With `resume`, a run whose runs/<id>/summary.json is whole and was made by the same
-/// scenario, and a limit search whose limit.json matches, are read back instead of rerun (a
-/// run's summary is written last, so its presence means the run finished); the tables come
-/// out identical to an uninterrupted study.
+/// the `simcar study` command adds report.html). jobs <= 0: all cores. Returns the number of failed runs and limit
+/// searches. With `resume`, a run whose runs/<id>/summary.json is whole and was made by the same scenario, and a limit
+/// search whose limit.json matches, are read back instead of rerun (a run's summary is written last, so its presence
+/// means the run finished); the tables come out identical to an uninterrupted study.
 int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
               const Progress& progress = {}, bool resume = false);
+
+/// How `run_study` runs (docs/study.md).
+struct StudyOptions {
+  int jobs = 0;         ///< threads; <= 0: all cores
+  bool resume = false;  ///< reuse every run, limit search and sweep whose inputs' hash matches
+  /// Run only part `shard` (1..shards) of `shards` (0: the whole study). A part writes its
+  /// runs' own files (runs/<id>/, limits/<id>/, sweeps/<id>/, which no other part writes) and
+  /// DIR/shards/<shard>/manifest.json, never the tables.
+  int shard = 0, shards = 0;
+  /// Write the tables from the parts' files, after checking every part is complete and was
+  /// made from this study (its content hash); nothing is run.
+  bool merge = false;
+};
+
+/// What `run_study` did: failures among the runs and limit searches of the tables it wrote (or,
+/// for a part, of the part), and how many of each kind it read back instead of running.
+struct StudyOutcome {
+  int failed = 0;
+  int runs = 0, runs_reused = 0;
+  int limits = 0, limits_reused = 0;
+  int sweeps = 0, sweeps_reused = 0;
+  int parts = 0;  ///< the parts merged (with StudyOptions::merge)
+};
+
+/// Runs a study (or a part of it, or merges its parts) into `out_dir`. A run, limit search or
+/// sweep is reused (with `resume`) only when its record's inputs hash (SHA-256 of the simcar
+/// version and its fully resolved scenario, with the contents of a track geometry file) is the
+/// one it would run with now; everything else is run again. Holds the output folder's lock
+/// (StudyLock) while it works. Throws InputError when the folder is in use, when a part to merge
+/// is missing or incomplete, or was made from another study or simcar.
+StudyOutcome run_study(const Study& study, const std::string& study_dir, const std::string& out_dir,
+                       const StudyOptions& options, const Progress& progress = {});
+
+/// The content hash of a study (hex SHA-256): the simcar version, the study file, every
+/// scenario file it names with the vehicle and geometry files those name, and the inputs hash
+/// of every run, limit search and sweep. Every part of a sharded study records it; the merge
+/// checks it.
+std::string study_hash(const Study& study, const std::string& study_dir);
+
+/// Deterministic longest-processing-time assignment of items to `parts` parts: items in order
+/// of decreasing cost (ties: lower index first), each to the part with the least cost so far
+/// (ties: the lower part). Returns each item's part, 1..parts.
+std::vector<int> assign_parts(const std::vector<double>& costs, int parts);
+
+/// The expected cost of each item of a study in simulated seconds, in the order runs, limit
+/// searches, sweeps: a run its simulated time, a limit search its expected number of probes
+/// (2 + log2(range / tol)) times its first probe's, a sweep its points times its first run's.
+std::vector<double> study_costs(const Study& study, const std::string& study_dir);
+
+/// The part (1..shards) of every item (runs, limit searches, sweeps) of a study.
+std::vector<int> study_parts(const Study& study, const std::string& study_dir, int shards);
+
+/// Hex SHA-256 of `bytes` (FIPS 180-4).
+std::string sha256_hex(const std::string& bytes);
+
+/// The lock of an output folder: DIR/.simcar.lock for a whole study or a merge, or
+/// DIR/shards/K/.simcar.lock for part K, each naming its holder (pid and host). Refuses
+/// (InputError) when another live process holds it, or holds the whole-study lock while a part
+/// starts (or a part's while a whole study or a merge starts); a lock left by a process of this
+/// host that is no longer running is taken over, with a message on stderr. A lock held by this
+/// process already is shared (a nested StudyLock does nothing). Released when destroyed.
+class StudyLock {
+ public:
+  StudyLock(const std::string& out_dir, int shard = 0);
+  ~StudyLock();
+  StudyLock(const StudyLock&) = delete;
+  StudyLock& operator=(const StudyLock&) = delete;
+
+ private:
+  std::string path_;
+  bool owned_ = false;
+};
 
 /// Steady curving (§5.3) of a scenario's car on its curve, solved as an equilibrium.
 struct AxleSteady {

@@ -1,0 +1,173 @@
+// Tests of a study's parts (sharding), merge, inputs hashes for --resume and the output
+// folder's lock (run/study.hpp; docs/study.md).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "simcar/core/error.hpp"
+#include "simcar/run/study.hpp"
+
+using namespace simcar;
+namespace fs = std::filesystem;
+
+namespace {
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+std::string host() {
+  char name[256] = {0};
+  gethostname(name, sizeof name - 1);
+  return name;
+}
+// a folder with a scenario (short runs: one rail length of lead-in, one perturbed) and a study
+// of a grid of 4 runs and a limit search on it
+fs::path small_study(const std::string& name, double speed_mph = 15) {
+  const fs::path base = fs::temp_directory_path() / name;
+  fs::remove_all(base);
+  fs::create_directories(base);
+  std::ofstream(base / "s.json")
+      << R"({"speed_mph": )" << speed_mph
+      << R"(, "run_out_ft": 10, "track": {"lead_in_rail_lengths": 1, "perturbed_rail_lengths": 1}})";
+  std::ofstream(base / "study.json") << R"({"name": "small",
+    "grids": [{"id": "g", "scenario": "s.json", "vary": {"track.gauge_max_in": [57.5, 58.0], "track.curve_deg": [3, 8]}}],
+    "limits": [{"id": "l", "scenario": "s.json", "vary": "track.gauge_max_in", "from": 56.5, "to": 59.0,
+                "measure": "wheel_drop_with_rail_deflection", "tol": 0.5}]})";
+  return base;
+}
+}  // namespace
+
+TEST_CASE("sha256_hex: the FIPS 180-4 examples", "[study]") {
+  CHECK(sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  // 56 bytes: the padding takes a second block
+  CHECK(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST_CASE("assign_parts: longest first, each to the least loaded part", "[study]") {
+  // by hand: 5 -> 1 (5), 4 -> 2 (4), 3 -> 2 (7), 3 -> 1 (8), 2 -> 2 (9), 1 -> 1 (9)
+  CHECK(assign_parts({5, 4, 3, 3, 2, 1}, 2) == std::vector<int>{1, 2, 2, 1, 2, 1});
+  CHECK(assign_parts({1, 1, 1}, 2) == std::vector<int>{1, 2, 1});  // ties: lower index, lower part
+  CHECK(assign_parts({3}, 4) == std::vector<int>{1});              // more parts than items: some empty
+  CHECK(assign_parts({}, 3).empty());
+  CHECK_THROWS_AS(assign_parts({1}, 0), InputError);
+}
+
+TEST_CASE("study_costs: simulated time of a run, probes of a limit search", "[study]") {
+  const fs::path base = small_study("simcar_test_costs");
+  const Study st = load_study((base / "study.json").string());
+  const auto c = study_costs(st, base.string());
+  REQUIRE(c.size() == 5);
+  // two rail lengths of 39 ft and 10 ft of run-out at 15 mph (264 in/s): (936 + 120) / 264 = 4 s
+  for (int i = 0; i < 4; ++i) CHECK(c[static_cast<std::size_t>(i)] == Approx(4.0));
+  // 2 ends + ceil(log2(2.5 / 0.5)) = 3 bisections, each a run of 4 s
+  CHECK(c[4] == Approx(20.0));
+  const auto parts = study_parts(st, base.string(), 2);
+  CHECK(parts == std::vector<int>{2, 2, 2, 2, 1});  // the limit search (20 s) outweighs the 4 runs (16 s)
+}
+
+TEST_CASE("a study in parts, merged, equals one process, and the merge checks the parts", "[study]") {
+  const fs::path base = small_study("simcar_test_shards");
+  const Study st = load_study((base / "study.json").string());
+  const fs::path one = base / "one", parts = base / "parts";
+  StudyOptions o;
+  o.jobs = 2;
+  CHECK(run_study(st, base.string(), one.string(), o).failed == 0);
+  StudyOptions m;
+  m.merge = true;
+  CHECK_THROWS_WITH(run_study(st, base.string(), parts.string(), m), Catch::Contains("has no manifest.json"));
+  for (int k = 1; k <= 3; ++k) {
+    StudyOptions p;
+    p.jobs = 1;
+    p.shard = k;
+    p.shards = 3;
+    const StudyOutcome r = run_study(st, base.string(), parts.string(), p);
+    CHECK(r.runs + r.limits == (k == 1 ? 1 : 2));  // the limit search (20 s) alone, then 2 runs each
+    CHECK(!fs::exists(parts / "results.csv"));     // a part writes no tables
+  }
+  const StudyOutcome r = run_study(st, base.string(), parts.string(), m);
+  CHECK(r.parts == 3);
+  CHECK(read(parts / "results.csv") == read(one / "results.csv"));
+  CHECK(read(parts / "limits" / "l" / "limit.json") == read(one / "limits" / "l" / "limit.json"));
+  // a part's manifest from another study is refused
+  std::ofstream(base / "s.json", std::ios::app) << "\n";  // the scenario file's bytes change, not its meaning
+  const Study changed = load_study((base / "study.json").string());
+  CHECK_THROWS_WITH(run_study(changed, base.string(), parts.string(), m), Catch::Contains("made from another study"));
+  CHECK_THROWS_WITH(run_study(st, base.string(), parts.string(), StudyOptions{0, false, 4, 3, false}),
+                    Catch::Contains("is not a part K/N"));
+}
+
+TEST_CASE("resume reuses what its inputs hash matches and recomputes the rest", "[study]") {
+  const fs::path base = small_study("simcar_test_resume_hash");
+  const fs::path out = base / "out";
+  const Study st = load_study((base / "study.json").string());
+  StudyOptions o;
+  o.jobs = 2;
+  run_study(st, base.string(), out.string(), o);
+  const std::string first = read(out / "results.csv");
+  o.resume = true;
+  StudyOutcome r = run_study(st, base.string(), out.string(), o);
+  CHECK(r.runs_reused == 4);
+  CHECK(r.limits_reused == 1);
+  CHECK(read(out / "results.csv") == first);
+  // a record of other inputs (here: its hash altered) is not reused
+  const fs::path rec = out / "runs" / "g_3_57.5" / "study-row.json";
+  REQUIRE(fs::exists(rec));
+  std::string text = read(rec);
+  text.replace(text.find("\"inputs_sha256\":\"") + 17, 4, "0000");
+  std::ofstream(rec) << text;
+  r = run_study(st, base.string(), out.string(), o);
+  CHECK(r.runs_reused == 3);
+  CHECK(read(out / "results.csv") == first);
+  // the scenario file changed (another speed): every run and the limit search run again
+  small_study("simcar_test_resume_hash", 14);
+  const Study st14 = load_study((base / "study.json").string());
+  r = run_study(st14, base.string(), out.string(), o);
+  CHECK(r.runs == 4);
+  CHECK(r.runs_reused == 0);
+  CHECK(r.limits_reused == 0);
+}
+
+TEST_CASE("the output folder lock: a live holder refuses, a dead one is taken over", "[study]") {
+  const fs::path base = small_study("simcar_test_lock");
+  const fs::path out = base / "out";
+  fs::create_directories(out / "shards" / "2");
+  const Study st = load_study((base / "study.json").string());
+  // a live process (pid 1 always is) of this host
+  std::ofstream(out / ".simcar.lock") << "1 " << host() << "\n";
+  CHECK_THROWS_WITH(run_study(st, base.string(), out.string(), StudyOptions{}),
+                    Catch::Contains("in use by process 1") && Catch::Contains(".simcar.lock"));
+  CHECK_THROWS_WITH(StudyLock(out.string(), 2), Catch::Contains("in use by process 1"));  // nor a part
+  // a process of another host cannot be asked: refused too
+  std::ofstream(out / ".simcar.lock") << "12345 another-host.example\n";
+  CHECK_THROWS_WITH(StudyLock(out.string()), Catch::Contains("on another-host.example"));
+  fs::remove(out / ".simcar.lock");
+  // a part running refuses a whole study
+  std::ofstream(out / "shards" / "2" / ".simcar.lock") << "1 " << host() << "\n";
+  CHECK_THROWS_WITH(StudyLock(out.string()), Catch::Contains("shards/2/.simcar.lock"));
+  fs::remove(out / "shards" / "2" / ".simcar.lock");
+  // a process that has ended: its lock is taken over, and released at the end
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  std::ofstream(out / ".simcar.lock") << child << " " << host() << "\n";
+  StudyOptions o;
+  o.jobs = 2;
+  CHECK(run_study(st, base.string(), out.string(), o).failed == 0);
+  CHECK(!fs::exists(out / ".simcar.lock"));
+  {
+    const StudyLock held(out.string());
+    CHECK(read(out / ".simcar.lock") == std::to_string(getpid()) + " " + host() + "\n");
+    const StudyLock nested(out.string());  // this process again: shared
+    CHECK(fs::exists(out / ".simcar.lock"));
+  }
+  CHECK(!fs::exists(out / ".simcar.lock"));
+}
