@@ -10,5 +10,6 @@ mask() { sed -E 's/"wall_time_s": [-0-9.eE+]+/"wall_time_s": "masked"/' "$1"; }
 diff <(mask "$a/results.json") <(mask "$b/results.json") >/dev/null ||
   { echo "results.json differs beyond wall times"; diff <(mask "$a/results.json") <(mask "$b/results.json") | head; exit 1; }
 masked=$(grep -c '"wall_time_s"' "$a/results.json" || true)
+shopt -s nullglob
 for f in "$a"/limits/*/limit.json; do cmp "$f" "$b/limits/$(basename "$(dirname "$f")")/limit.json"; done
 echo "identical: results.csv, report.html, every limit.json; results.json apart from $masked wall times"
