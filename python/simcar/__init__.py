@@ -1,0 +1,115 @@
+"""simcar from Python: load or build a scenario, run it, get its channels as NumPy arrays and its
+peaks, measures and criteria as dicts; run a study. See docs/python.md.
+
+    import simcar
+    s = simcar.load_scenario().with_set("track.curve_deg=10")
+    r = simcar.run(s)
+    r.channels["axle1_left_lateral_force_lbf"]     # numpy array at the output interval
+    r.peaks["axle1_left_lateral_force_lbf"]["max"]  # over every integration step
+    r.measures["wheel_drop_with_rail_deflection"]["crossed"]
+"""
+
+import json as _json
+
+from . import _simcar
+from ._simcar import InputError, NumericalError, OutputError
+
+__all__ = [
+    "Scenario", "Result", "InputError", "NumericalError", "OutputError", "load_scenario", "scenario_from_dict",
+    "run", "run_study", "channel_table", "version"
+]
+
+Scenario = _simcar.Scenario
+
+
+def _to_dict(self):
+    """The scenario as a dict (every field, as simcar writes it into summary.json)."""
+    return _json.loads(self.to_json())
+
+
+def _with_set(self, *sets):
+    """A copy with each 'dotted.path=value' applied (value parsed as JSON, else as a string), as
+    `simcar run --set` does: s.with_set("track.curve_deg=10", "speed_mph=12")."""
+    return _simcar.parse_scenario(self.to_json(), "scenario " + self.name, list(sets))
+
+
+Scenario.to_dict = _to_dict
+Scenario.with_set = _with_set
+
+
+def load_scenario(path=None, sets=()):
+    """The defaults (the report's sample run), overlaid with the file at `path` (None: defaults
+    only), then each 'dotted.path=value' of `sets`. Raises InputError (a ValueError) naming the
+    file, the field, the value and what is allowed."""
+    return _simcar.load_scenario("" if path is None else str(path), list(sets))
+
+
+def scenario_from_dict(d, sets=()):
+    """A scenario from a dict of scenario fields (any subset; the rest take their defaults), e.g.
+    simcar.scenario_from_dict({**s.to_dict(), "speed_mph": 12})."""
+    return _simcar.parse_scenario(_json.dumps(d), "scenario dict", list(sets))
+
+
+class Result:
+    """One run's results.
+
+    channels: dict name -> numpy array (time_s, distance_ft and the chosen channels), sampled at
+              the output interval (the rows timeseries.csv would hold)
+    peaks:    dict channel name -> {max, max_at_ft, min, min_at_ft, unit}, over every step
+    measures: dict measure name -> {value, unit, threshold, crossed, direction, at_ft, at_s, ...}
+    criteria: dict criterion name -> {value, unit, direction, threshold, tripped, ...}
+    derailed: None, or {at_ft, at_s, axle, wheel, overlap_in}
+    stats:    integrator statistics and the run's track (steps, evaluations, simulated_time_s, ...)
+    summary:  everything above but the channels, as summary.json holds it
+    scenario: the scenario as run
+    """
+
+    def __init__(self, summary, channels, scenario):
+        self.summary = summary
+        self.channels = channels
+        self.scenario = scenario
+        self.peaks = summary["peaks"]
+        self.measures = summary["measures"]
+        self.criteria = summary["criteria"]
+        self.derailed = summary["derailed"]
+        self.stats = {
+            k: summary[k]
+            for k in ("integrator", "dt_s", "simulated_time_s", "wall_time_s", "steps", "evaluations", "jacobians",
+                      "fallback_steps", "track_length_ft", "superelevation_in", "steady_state")
+        }
+
+    def __repr__(self):
+        return "<simcar.Result '%s': %d samples, %s>" % (self.scenario.name, len(self.channels["time_s"]),
+                                                         "derailed" if self.derailed else "not derailed")
+
+
+def run(scenario, output_interval_s=0.01, channels=None, out_dir=None, output_interval_ft=None):
+    """Runs a scenario (as `simcar run`; the GIL is released while it runs) and returns a Result.
+
+    output_interval_s: the spacing of the channel samples in time (None: every integration
+        step); output_interval_ft, when given, spaces them in feet of track instead.
+    channels: channel names (see channel_table()); None: every channel.
+    out_dir: also write timeseries.csv (same interval and channels) and summary.json there.
+    """
+    if isinstance(channels, str):
+        channels = [channels]
+    summary, arrays = _simcar.run(scenario, output_interval_s, output_interval_ft,
+                                  None if channels is None else list(channels),
+                                  "" if out_dir is None else str(out_dir))
+    return Result(_json.loads(summary), arrays, scenario)
+
+
+def run_study(study_path, out_dir, jobs=1):
+    """Runs a study file (docs/study.md) into out_dir (results.csv, results.json, runs/<id>/, ...)
+    on `jobs` threads; returns the number of failed runs and limit searches."""
+    return _simcar.run_study(str(study_path), str(out_dir), int(jobs))
+
+
+def channel_table():
+    """Every output channel as (name, unit, description), in timeseries.csv's order."""
+    return _simcar.channel_table()
+
+
+def version():
+    """The simcar library's version, "major.minor.patch"."""
+    return _simcar.version()
