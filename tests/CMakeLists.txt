@@ -123,3 +123,31 @@ if(TARGET simcar_cli)
     COMMAND simcar_cli contact-table --wheel ${PROJECT_SOURCE_DIR}/examples/profiles/wheel-aar1b-new.csv
             --rail ${PROJECT_SOURCE_DIR}/examples/profiles/rail-136re.csv --cant 1:40 --out ${CMAKE_CURRENT_BINARY_DIR}/contact-table)
 endif()
+
+# the Python package (python/, docs/python.md): its pytest suite, and the example that plots
+# Fig. 5.2-2 to a PNG (checked to exist and hold a real plot)
+if(TARGET simcar_python)
+  execute_process(COMMAND ${SIMCAR_PYTHON_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE no_pytest
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(no_pytest EQUAL 0)
+    add_test(NAME python.pytest COMMAND ${SIMCAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                        ${PROJECT_SOURCE_DIR}/python/tests)
+    set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${SIMCAR_PYTHON_PATH}" TIMEOUT 300)
+  else()
+    message(STATUS "pytest or numpy not found for ${SIMCAR_PYTHON_EXECUTABLE}: the Python tests are not built "
+                   "(Debian: python3-pytest python3-numpy)")
+  endif()
+  execute_process(COMMAND ${SIMCAR_PYTHON_EXECUTABLE} -c "import matplotlib, numpy" RESULT_VARIABLE no_mpl
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(no_mpl EQUAL 0)
+    add_test(NAME example.python_fig_5_2_2
+      COMMAND ${CMAKE_COMMAND} -DPYTHON=${SIMCAR_PYTHON_EXECUTABLE} -DPYTHONPATH=${SIMCAR_PYTHON_PATH}
+              -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/python/fig_5_2_2.py
+              -DPNG=${CMAKE_CURRENT_BINARY_DIR}/python-example/fig_5_2_2.png
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python_example.cmake)
+    set_tests_properties(example.python_fig_5_2_2 PROPERTIES TIMEOUT 300)
+  else()
+    message(STATUS "matplotlib not found for ${SIMCAR_PYTHON_EXECUTABLE}: the Python example test is not built "
+                   "(Debian: python3-matplotlib)")
+  endif()
+endif()
