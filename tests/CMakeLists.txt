@@ -132,7 +132,11 @@ if(TARGET simcar_python)
   if(no_pytest EQUAL 0)
     add_test(NAME python.pytest COMMAND ${SIMCAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                         ${PROJECT_SOURCE_DIR}/python/tests)
-    set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${SIMCAR_PYTHON_PATH}" TIMEOUT 300)
+    set(python_env "PYTHONPATH=${SIMCAR_PYTHON_PATH}")
+    if(TARGET simcar_cli)  # the `simcar run --format hdf5` test
+      list(APPEND python_env "SIMCAR_CLI=$<TARGET_FILE:simcar_cli>")
+    endif()
+    set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
   else()
     message(STATUS "pytest or numpy not found for ${SIMCAR_PYTHON_EXECUTABLE}: the Python tests are not built "
                    "(Debian: python3-pytest python3-numpy)")

@@ -40,9 +40,9 @@ int usage(std::FILE* to) {
                "usage: simcar <command>\n"
                "  run [SCENARIO.json] [--out DIR] [--integrator full|reduced-lagged|reduced-newton]\n"
                "      [--dt S] [--set dotted.path=value ...] [--output-interval 0.01s|1ft]\n"
-               "      [--channels name,name,...]\n"
+               "      [--channels name,name,...] [--format csv|hdf5]\n"
                "              run a scenario (default: the report's sample run), write\n"
-               "              DIR/timeseries.csv and DIR/summary.json (DIR default: out)\n"
+               "              DIR/timeseries.csv (or .h5) and DIR/summary.json (DIR default: out)\n"
                "  study STUDY.json --out DIR [--jobs N] [--resume]\n"
                "              run a study (lists, grids, limit searches); DIR/results.csv, results.json\n"
                "  limit [SCENARIO.json] --vary FIELD --from A --to B --measure NAME [--tol T]\n"
@@ -129,7 +129,7 @@ int check() {
 }
 
 int run(int argc, char** argv) {
-  std::string path, out = "out", interval, channels;
+  std::string path, out = "out", interval, channels, format = "csv";
   std::vector<std::string> sets;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -149,6 +149,8 @@ int run(int argc, char** argv) {
       interval = value("--output-interval");
     else if (a == "--channels")
       channels = value("--channels");
+    else if (a == "--format")
+      format = value("--format");
     else if (a.rfind("--", 0) == 0)
       throw InputError(a, "unknown option (see simcar --help)");
     else if (path.empty())
@@ -156,9 +158,12 @@ int run(int argc, char** argv) {
     else
       throw InputError(a, "only one scenario file can be given");
   }
+  if (format != "csv" && format != "hdf5")
+    throw InputError("--format", "'" + format.substr(0, 40) + "' is not a format (csv or hdf5)");
   const simcar::Scenario s = simcar::load_scenario(path, sets);
   simcar::RunOptions opt;
   opt.out_dir = out;
+  opt.format = format == "hdf5" ? simcar::OutputFormat::hdf5 : simcar::OutputFormat::csv;
   if (!interval.empty()) {  // "0.05s" or "10ft" (a bare number: seconds)
     const bool ft = interval.size() > 2 && interval.compare(interval.size() - 2, 2, "ft") == 0;
     const bool sec = !ft && interval.back() == 's';
@@ -193,7 +198,8 @@ int run(int argc, char** argv) {
   for (const auto& me : r.measures)
     std::printf("  %-34s %12.4g %-5s %10.1f %9g %s\n", me.name, me.peak, me.unit, me.peak_at_ft, me.threshold,
                 me.crossed ? "YES" : "no");
-  std::printf("\n  wrote %s/timeseries.csv and %s/summary.json\n", out.c_str(), out.c_str());
+  std::printf("\n  wrote %s/timeseries.%s and %s/summary.json\n", out.c_str(), format == "hdf5" ? "h5" : "csv",
+              out.c_str());
   return 0;
 }
 

@@ -20,6 +20,7 @@ __all__ = [
 ]
 
 Scenario = _simcar.Scenario
+has_hdf5 = _simcar.has_hdf5  # built with HDF5: run(..., format="hdf5") writes timeseries.h5
 
 
 def _to_dict(self):
@@ -83,19 +84,20 @@ class Result:
                                                          "derailed" if self.derailed else "not derailed")
 
 
-def run(scenario, output_interval_s=0.01, channels=None, out_dir=None, output_interval_ft=None):
+def run(scenario, output_interval_s=0.01, channels=None, out_dir=None, output_interval_ft=None, format="csv"):
     """Runs a scenario (as `simcar run`; the GIL is released while it runs) and returns a Result.
 
     output_interval_s: the spacing of the channel samples in time (None: every integration
         step); output_interval_ft, when given, spaces them in feet of track instead.
     channels: channel names (see channel_table()); None: every channel.
     out_dir: also write timeseries.csv (same interval and channels) and summary.json there.
+    format: "csv", or "hdf5" to write timeseries.h5 instead of timeseries.csv (when has_hdf5).
     """
     if isinstance(channels, str):
         channels = [channels]
     summary, arrays = _simcar.run(scenario, output_interval_s, output_interval_ft,
                                   None if channels is None else list(channels),
-                                  "" if out_dir is None else str(out_dir))
+                                  "" if out_dir is None else str(out_dir), format)
     return Result(_json.loads(summary), arrays, scenario)
 
 

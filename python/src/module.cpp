@@ -58,7 +58,7 @@ py::array_t<double> to_array(const std::vector<double>& v) {
 // run(scenario, ...) -> (summary.json's text, {name: array}); the GIL is released while it runs
 py::tuple run(const simcar::Scenario& scenario, std::optional<double> output_interval_s,
               std::optional<double> output_interval_ft, std::optional<std::vector<std::string>> channels,
-              const std::string& out_dir) {
+              const std::string& out_dir, const std::string& format) {
   Collector col;
   const auto& table = simcar::output::channel_table();
   if (channels) {
@@ -71,6 +71,9 @@ py::tuple run(const simcar::Scenario& scenario, std::optional<double> output_int
   col.columns.resize(col.channels.size());
   simcar::RunOptions opt;
   opt.out_dir = out_dir;
+  if (format != "csv" && format != "hdf5")
+    throw simcar::InputError("format", "'" + format.substr(0, 40) + "' is not a format (csv or hdf5)");
+  opt.format = format == "hdf5" ? simcar::OutputFormat::hdf5 : simcar::OutputFormat::csv;
   if (output_interval_ft) {
     if (!(*output_interval_ft > 0.0))
       throw simcar::InputError("output_interval_ft", "value " + simcar::detail::format_number(*output_interval_ft) +
@@ -136,7 +139,7 @@ PYBIND11_MODULE(_simcar, m) {
   m.def("parse_scenario", &simcar::parse_scenario, py::arg("json_text"), py::arg("source"), py::arg("sets"),
         "A scenario from JSON text (source names it in errors), then sets");
   m.def("run", &run, py::arg("scenario"), py::arg("output_interval_s"), py::arg("output_interval_ft"),
-        py::arg("channels"), py::arg("out_dir"));
+        py::arg("channels"), py::arg("out_dir"), py::arg("format"));
   m.def("run_study", &run_study, py::arg("study_path"), py::arg("out_dir"), py::arg("jobs"));
   m.def("channel_table", [] {
     std::vector<py::tuple> out;
@@ -144,4 +147,9 @@ PYBIND11_MODULE(_simcar, m) {
     return out;
   });
   m.def("version", [] { return std::string(simcar::version_string()); });
+#ifdef SIMCAR_HAVE_HDF5
+  m.attr("has_hdf5") = true;
+#else
+  m.attr("has_hdf5") = false;
+#endif
 }

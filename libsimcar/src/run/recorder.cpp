@@ -35,8 +35,8 @@ std::string timeseries_header(const std::vector<int>& channels) {
 }
 
 Recorder::Recorder(const model::Model& m, const WheelRailParams& wheel_rail, const RecorderOptions& options,
-                   io::AtomicFile* csv, ChannelObserver also)
-    : m_(m), options_(options), csv_(csv), also_(std::move(also)) {
+                   io::AtomicFile* csv, ChannelObserver also, RowSink rows)
+    : m_(m), options_(options), csv_(csv), also_(std::move(also)), rows_(std::move(rows)) {
   if (!(options.output_interval_s > 0.0) || !(options.output_interval_ft >= 0.0))
     throw InputError("output_interval", "the row interval must be > 0 s (or >= 0 ft)");
   // today's criteria (output/criteria.hpp), with the run's flange angle and friction in Nadal's limit
@@ -72,8 +72,14 @@ void Recorder::observe(const integrate::Sample& s) {
   if (also_) also_(s, channels_);
   // rows every output_interval_s of time, or every output_interval_ft of track
   const double at = options_.output_interval_ft > 0.0 ? at_ft : s.time;
-  if (csv_ && at >= next_row_ - 1e-9) {
-    write_row(s, at_ft);
+  if ((csv_ || rows_) && at >= next_row_ - 1e-9) {
+    if (csv_) write_row(s, at_ft);
+    if (rows_) {
+      row_values_.assign({s.time, at_ft});
+      if (options_.channels.empty()) row_values_.insert(row_values_.end(), channels_.begin(), channels_.end());
+      for (int k : options_.channels) row_values_.push_back(channels_[static_cast<std::size_t>(k)]);
+      rows_(row_values_);
+    }
     const double step = options_.output_interval_ft > 0.0 ? options_.output_interval_ft : options_.output_interval_s;
     next_row_ = next_row_ + step > at ? next_row_ + step : at + step;
   }

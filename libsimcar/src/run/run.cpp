@@ -13,6 +13,7 @@
 
 #include "simcar/core/error.hpp"
 #include "simcar/io/files.hpp"
+#include "simcar/io/hdf5.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/output/channels.hpp"
 #include "simcar/output/criteria.hpp"
@@ -89,16 +90,39 @@ std::unique_ptr<io::AtomicFile> open_timeseries(const RunOptions& options) {
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) throw OutputError(options.out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  if (options.format == OutputFormat::hdf5) return nullptr;
   return std::make_unique<io::AtomicFile>((fs::path(options.out_dir) / "timeseries.csv").string());
 }
 
+// DIR/timeseries.h5 (RunOptions::format hdf5): the rows of timeseries.csv, a dataset per column
+std::unique_ptr<io::Hdf5Table> open_hdf5(const RunOptions& options) {
+  if (options.out_dir.empty() || options.format != OutputFormat::hdf5) return nullptr;
+#ifdef SIMCAR_HAVE_HDF5
+  std::vector<io::Hdf5Column> columns = {{"time_s", "s", "Time from the start of the run"},
+                                         {"distance_ft", "ft", "Distance of axle 1 along the track"}};
+  const auto& table = output::channel_table();
+  std::vector<int> channels = options.channels;  // as timeseries.csv: in the order given; empty: all
+  if (channels.empty())
+    for (int k = 0; k < output::kChannels; ++k) channels.push_back(k);
+  for (int k : channels) {
+    const auto& c = table.at(static_cast<std::size_t>(k));
+    columns.push_back({c.name, c.unit, c.description});
+  }
+  return io::create_hdf5_table((fs::path(options.out_dir) / "timeseries.h5").string(), columns);
+#else
+  throw InputError("--format", "hdf5: this simcar was built without HDF5 (install libhdf5-dev and rebuild)");
+#endif
+}
+
 // both files written and synced before either is renamed: a run's results appear together
-void write_run_files(const RunOptions& options, io::AtomicFile& csv, const RunSummary& summary) {
+void write_run_files(const RunOptions& options, io::AtomicFile* csv, io::Hdf5Table* h5, const RunSummary& summary) {
   io::AtomicFile sj((fs::path(options.out_dir) / "summary.json").string());
   sj.stream() << summary_json_text(summary) << '\n';
-  csv.close();
+  if (csv) csv->close();
+  if (h5) h5->close();
   sj.close();
-  csv.commit();
+  if (csv) csv->commit();
+  if (h5) h5->commit();
   sj.commit();
 }
 
@@ -121,9 +145,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   result.steady_residual = steady.residual;
 
   const std::unique_ptr<io::AtomicFile> csv = open_timeseries(options);
+  const std::unique_ptr<io::Hdf5Table> h5 = open_hdf5(options);
   Recorder recorder(prepared.model, prepared.wheel_rail,
                     {options.output_interval_s, options.output_interval_ft, options.channels}, csv.get(),
-                    options.observer);
+                    options.observer, h5 ? RowSink([&h5](const std::vector<double>& row) { h5->append(row.data()); })
+                                         : RowSink());
   result.stats = integrate::simulate(prepared.model, course, integrator_settings(s),
                                      (end - options.start_in) / prepared.speed, steady.x,
                                      [&](const integrate::Sample& smp) { recorder.observe(smp); });
@@ -133,7 +159,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   result.track_length_ft = units::in_to_ft(prepared.geometry.length());
   result.superelevation_in = prepared.geometry.spec().superelevation;
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (csv) write_run_files(options, *csv, result);
+  if (!options.out_dir.empty()) write_run_files(options, csv.get(), h5.get(), result);
   return result;
 }
 

@@ -18,6 +18,10 @@ namespace simcar {
 /// Called with every sample and its channels (valid during the call only).
 using ChannelObserver = std::function<void(const integrate::Sample&, const output::Channels&)>;
 
+/// Called with each row at the output interval (time_s, distance_ft, then the row's channels;
+/// valid during the call only): for outputs other than timeseries.csv (timeseries.h5).
+using RowSink = std::function<void(const std::vector<double>& row)>;
+
 struct RecorderOptions {
   double output_interval_s = 0.01;  ///< row spacing in time ...
   double output_interval_ft = 0.0;  ///< ... or, when > 0, in feet of track
@@ -26,9 +30,10 @@ struct RecorderOptions {
 
 class Recorder {
  public:
-  /// `csv`: where rows go (nullptr: no rows). Throws InputError for a bad interval or channel.
+  /// `csv`: where rows go (nullptr: no rows); `rows`, when set, also sees every row. Throws
+  /// InputError for a bad interval or channel.
   Recorder(const model::Model& m, const WheelRailParams& wheel_rail, const RecorderOptions& options,
-           io::AtomicFile* csv, ChannelObserver also = {});
+           io::AtomicFile* csv, ChannelObserver also = {}, RowSink rows = {});
   void observe(const integrate::Sample& s);
   /// Peaks, measures and criteria into `summary`.
   void finish(RunSummary& summary) const;
@@ -40,6 +45,8 @@ class Recorder {
   RecorderOptions options_;
   io::AtomicFile* csv_;
   ChannelObserver also_;
+  RowSink rows_;
+  std::vector<double> row_values_;
   std::array<ChannelPeak, output::kChannels> peaks_{};
   output::MeasureTracker measures_;
   std::unique_ptr<output::CriteriaTracker> criteria_;

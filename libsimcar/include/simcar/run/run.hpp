@@ -37,8 +37,13 @@ struct Prepared {
 /// (Readings::body_roll_inertia).
 VehicleParams modelled_vehicle(const Scenario& s);
 
+/// The format of a run's time histories: DIR/timeseries.csv, or DIR/timeseries.h5 (one dataset
+/// per column with `unit` and `description` attributes; io/hdf5.hpp, built with HDF5 only).
+enum class OutputFormat { csv, hdf5 };
+
 struct RunOptions {
   std::string out_dir;              ///< where to write; empty: write nothing
+  OutputFormat format = OutputFormat::csv;  ///< timeseries.csv or timeseries.h5 (same rows)
   double output_interval_s = 0.01;  ///< timeseries.csv row spacing (peaks use every step)
   /// > 0: rows every this many feet of track instead (long runs; output_interval_s is then unused)
   double output_interval_ft = 0.0;
