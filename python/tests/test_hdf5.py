@@ -83,3 +83,12 @@ def test_cli_format_hdf5(tmp_path):
         assert text(f["axle1_lateral_in"].attrs["unit"]) == "in"
     bad = subprocess.run([cli, "run", "--format", "xml", "--out", str(tmp_path / "bad")], capture_output=True, text=True)
     assert bad.returncode == 2 and "--format" in bad.stderr
+
+
+def test_hdf5_written_whole_or_not_at_all(tmp_path):
+    # summary.json cannot be written (a folder where its temporary file goes): the run fails with
+    # OSError after integrating, and neither timeseries.h5 nor its temporary file is left
+    (tmp_path / "summary.json.tmp").mkdir()
+    with pytest.raises(OSError, match="summary.json"):
+        simcar.run(simcar.load_scenario(sets=SHORT), channels=["axle1_lateral_in"], out_dir=tmp_path, format="hdf5")
+    assert sorted(os.listdir(tmp_path)) == ["summary.json.tmp"]
