@@ -354,16 +354,19 @@ json with_geometry_file(json user, const std::string& source) {
 }
 
 // "track.segments" is a whole layout: the analytic fields it replaces may not be given beside it
-// by the same hand (the file, or the --set list); segments set on the command line replace a
-// file's layout (docs/scenario.md)
+// (other than at their defaults) by the same hand (the file, or the --set list); segments set on
+// the command line replace a file's layout (docs/scenario.md)
 const char* const kReplacedBySegments[] = {"gauge_max_in", "crosslevel_cusp_in", "sine_double_amplitude_in",
                                            "lead_in_rail_lengths", "perturbed_rail_lengths"};
 void check_segments_alone(const json& user, const std::vector<std::string>& sets, const std::string& source) {
   if (user.is_object() && user.contains("track") && user.at("track").is_object()) {
     const json& t = user.at("track");
+    // a value equal to the default is the document of a whole scenario (to_json_string's), not a
+    // layout given twice
+    static const json defaults = to_json(Scenario{}).at("track");
     if (t.contains("segments") && t.at("segments").is_array() && !t.at("segments").empty())
       for (const char* k : kReplacedBySegments)
-        if (t.contains(k))
+        if (t.contains(k) && t.at(k) != defaults.at(k))
           throw InputError("track.segments", std::string("an explicit layout replaces the analytic track, so track.") +
                                                  k + " may not be given beside it (in " + source +
                                                  "; give the cusps, low joints and sinusoid in each segment)");
