@@ -32,7 +32,7 @@ Coords residual(const model::Model& m, const Coords& q, const Coords& qd, const 
 }
 }  // namespace
 
-SteadyState solve_steady(const model::Model& m, const model::InputVector& u, int max_iterations) {
+SteadyState solve_steady(const model::Model& m, const model::InputVector& u, const SteadyOptions& o) {
   // residuals scaled by the linear model's diagonal stiffness, so that they read in in or rad
   const model::Linearization lin = model::linearize(m);
   Coords scale;
@@ -50,38 +50,38 @@ SteadyState solve_steady(const model::Model& m, const model::InputVector& u, int
     q[model::truck_sideframe_yaw(t)] = kappa * m.truck_x[t];
   }
   const Coords guess = q;
-  Coords limit = Coords::Constant(5e-4);
+  Coords limit = Coords::Constant(o.trust_angle_rad);
   for (int k : {model::body_lateral, model::body_vertical, model::truck_a_lateral, model::truck_b_lateral})
-    limit[k] = 0.02;
+    limit[k] = o.trust_length_in;
   SteadyState out;
   int newton_total = 0;
   // the path of the continuation can stall at a saturation knee; start again with a
   // different first pseudo step before giving up
-  for (double dtau0 : {1e-3, 1e-4, 1e-2, 3e-4}) {
+  for (double dtau0 : o.first_pseudo_steps) {
     q = guess;
     double dtau = dtau0;  // s
-    const int budget = newton_total + 10 * max_iterations;
-    for (int pseudo = 0; pseudo < 400 && newton_total < budget; ++pseudo) {
+    const int budget = newton_total + 10 * o.max_iterations;
+    for (int pseudo = 0; pseudo < o.max_pseudo_steps && newton_total < budget; ++pseudo) {
       // one implicit Euler step of length dtau, by Newton
       const Coords q0 = q;
       Coords qn = q;
       bool converged = false;
-      for (int it = 0; it < 100; ++it, ++newton_total) {
+      for (int it = 0; it < o.max_newton_per_pseudo_step; ++it, ++newton_total) {
         const Coords r = residual(m, qn, (qn - q0) / dtau, u, d).cwiseProduct(scale);
         Eigen::Matrix<double, kDof, kDof> J;
         for (int j = 0; j < kDof; ++j) {
-          const double h = 1e-7 * dtau * std::max(1.0, std::fabs(qn[j]));
+          const double h = o.fd_step * dtau * std::max(1.0, std::fabs(qn[j]));
           Coords qp = qn;
           qp[j] += h;
           J.col(j) = (residual(m, qp, (qp - q0) / dtau, u, d).cwiseProduct(scale) - r) / h;
         }
         Coords step = J.partialPivLu().solve(-r);
         // trust region: at most 0.02 in of displacement or 0.5 mrad of rotation per iteration
-        // (the clearances and saturation knees are that small), then backtrack on |r|
+        // by default (the clearances and saturation knees are that small), then backtrack on |r|
         const double ratio = step.cwiseAbs().cwiseQuotient(limit).maxCoeff();
         if (ratio > 1.0) step /= ratio;
         double lambda = 1.0;
-        for (int b = 0; b < 20; ++b, lambda *= 0.5) {
+        for (int b = 0; b < o.max_backtracks; ++b, lambda *= 0.5) {
           const Coords qt = qn + lambda * step;
           if (residual(m, qt, (qt - q0) / dtau, u, d).cwiseProduct(scale).norm() < (1.0 - 1e-4 * lambda) * r.norm())
             break;
@@ -89,7 +89,7 @@ SteadyState solve_steady(const model::Model& m, const model::InputVector& u, int
         step *= lambda;
         if (!step.allFinite()) break;
         qn += step;
-        if (step.lpNorm<Eigen::Infinity>() < 1e-11) {
+        if (step.lpNorm<Eigen::Infinity>() < o.step_converged) {
           converged = true;
           break;
         }
@@ -107,7 +107,7 @@ SteadyState solve_steady(const model::Model& m, const model::InputVector& u, int
       out.residual = static_r.lpNorm<Eigen::Infinity>();
       // converged: the pseudo-time steps no longer move the car (1e-9 in or rad) and the static
       // residual is below 1e-6 in or rad (at a saturation knee it may not fall further)
-      if (moved < 1e-9 && out.residual < 1e-6) {
+      if (moved < o.moved_converged && out.residual < o.residual_converged) {
         out.x = model::State::Zero();
         for (int k = 0; k < kDof; ++k) out.x[2 * k] = q[k];
         return out;

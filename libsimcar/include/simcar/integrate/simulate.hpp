@@ -34,6 +34,7 @@
 #include <string>
 
 #include "simcar/core/choices.hpp"
+#include "simcar/integrate/sample.hpp"
 #include "simcar/model/vehicle.hpp"
 #include "simcar/track/geometry.hpp"
 #include "simcar/track/inputs.hpp"
@@ -53,8 +54,8 @@ std::string to_string(Integrator i);
 /// Throws InputError (field `integrator`) for any other name.
 Integrator integrator_from_string(const std::string& name);
 
-/// reduced-newton's Newton constants, in one place (issue #16 item 4; the steady-state
-/// solver's, integrate/steady.cpp, are not yet moved here).
+/// reduced-newton's Newton constants, in one place (the steady solver's are SteadyOptions,
+/// integrate/steady.hpp).
 struct NewtonOptions {
   /// Newton iterations per step (fixed step) or per stage (adaptive) before the Jacobian is
   /// refreshed or the step cut.
@@ -129,15 +130,6 @@ struct Course {
   track::Inputs inputs(double t) const { return track::inputs_at(*track, car, distance(t), speed); }
 };
 
-/// What an observer sees at each output time (valid during the call only).
-struct Sample {
-  double time;
-  double distance;  ///< of axle 1, in
-  const model::State& state;
-  const model::Data& data;
-  const track::Inputs& inputs;
-};
-using Observer = std::function<void(const Sample&)>;
 
 /// A wheel whose flange is more than this beyond initial flange contact has climbed over the
 /// rail head (the AAR flange is about 1 in deep): the car has derailed and the model of small

@@ -21,7 +21,7 @@
 #include <cstddef>
 #include <string>
 
-#include "simcar/integrate/simulate.hpp"
+#include "simcar/integrate/sample.hpp"
 #include "simcar/output/channel_list.hpp"
 
 namespace simcar::output {

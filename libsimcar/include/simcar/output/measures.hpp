@@ -24,7 +24,7 @@
 #include <cmath>
 #include <string>
 
-#include "simcar/integrate/simulate.hpp"
+#include "simcar/integrate/sample.hpp"
 
 namespace simcar::output {
 
