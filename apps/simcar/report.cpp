@@ -105,7 +105,11 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
   if (!in) throw InputError((dir / "results.json").string(), "no study results to report");
   const json results = json::parse(in);
 
-  // the runs, with the fields the plots group by and their traces
+  // the runs, with the fields the plots group by and their traces: the traces of the first
+  // kTracedRuns runs only, so that the page (and the memory that builds it) stays bounded for
+  // studies of thousands of runs; every run's numbers are in results.csv and its own folder
+  constexpr std::size_t kTracedRuns = 400;
+  std::size_t traced = 0;
   json runs = json::array();
   for (const json& r : results.at("runs")) {
     json e = {{"id", r.at("id")}, {"status", r.at("status")}, {"description", r.value("description", "")}};
@@ -133,7 +137,8 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
                     : cusp > 0                     ? "cusp"
                                                    : "steady";
       }
-      e["trace"] = read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv");
+      e["trace"] = traced++ < kTracedRuns ? read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv")
+                                          : json(nullptr);
     }
     runs.push_back(e);
   }

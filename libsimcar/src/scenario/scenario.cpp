@@ -29,12 +29,12 @@ struct SegmentField {
 // length in ft in the file, in inside; amplitudes in in
 const SegmentField kSegmentFields[] = {
     {{"length_ft", "ft", "segment length (required)"}, &track::Segment::length, 1e-3, 1e6},
-    {{"cusp_left_in", "in", "left rail pushed outward at its joints"}, &track::Segment::cusp_left, -6.0, 6.0},
-    {{"cusp_right_in", "in", "right rail pushed outward at its joints"}, &track::Segment::cusp_right, -6.0, 6.0},
-    {{"low_joint_left_in", "in", "left rail's joint depth"}, &track::Segment::low_joint_left, -3.0, 3.0},
-    {{"low_joint_right_in", "in", "right rail's joint depth"}, &track::Segment::low_joint_right, -3.0, 3.0},
+    {{"cusp_left_in", "in", "left rail pushed outward at its joints"}, &track::Segment::cusp_left, track::kCuspRange.lo, track::kCuspRange.hi},
+    {{"cusp_right_in", "in", "right rail pushed outward at its joints"}, &track::Segment::cusp_right, track::kCuspRange.lo, track::kCuspRange.hi},
+    {{"low_joint_left_in", "in", "left rail's joint depth"}, &track::Segment::low_joint_left, track::kLowJointRange.lo, track::kLowJointRange.hi},
+    {{"low_joint_right_in", "in", "right rail's joint depth"}, &track::Segment::low_joint_right, track::kLowJointRange.lo, track::kLowJointRange.hi},
     {{"sine_double_amplitude_in", "in", "sinusoidal alignment peak to peak"}, &track::Segment::sine_double_amplitude,
-     0.0, 12.0},
+     track::kSineDoubleAmplitudeRange.lo, track::kSineDoubleAmplitudeRange.hi},
 };
 double segment_scale(const SegmentField& f) { return f.member == &track::Segment::length ? units::in_per_ft : 1.0; }
 

@@ -54,10 +54,10 @@ Geometry& Geometry::operator=(const Geometry& o) {
 Geometry::~Geometry() = default;
 
 void Geometry::validate_and_lay_out() {
-  require_in_range("track.curve_deg", spec_.curve_deg, 0.0, 30.0, "deg");
-  require_in_range("track.superelevation_in", spec_.superelevation, -10.0, 10.0, "in");
-  require_in_range("track.elevation_base_in", spec_.elevation_base, 40.0, 80.0, "in");
-  require_in_range("track.gauge_in", spec_.gauge, 54.0, 60.0, "in");
+  require_in_range("track.curve_deg", spec_.curve_deg, kCurveDegRange.lo, kCurveDegRange.hi, "deg");
+  require_in_range("track.superelevation_in", spec_.superelevation, kSuperelevationRange.lo, kSuperelevationRange.hi, "in");
+  require_in_range("track.elevation_base_in", spec_.elevation_base, kElevationBaseRange.lo, kElevationBaseRange.hi, "in");
+  require_in_range("track.gauge_in", spec_.gauge, kGaugeRange.lo, kGaugeRange.hi, "in");
   require_positive("track.sine_wavelength_in", spec_.sine_wavelength, "in");
   starts_.clear();
   starts_.reserve(spec_.segments.size());
@@ -66,11 +66,11 @@ void Geometry::validate_and_lay_out() {
     const Segment& g = spec_.segments[i];
     const std::string f = "track.segments[" + std::to_string(i) + "]";
     require_positive(f + ".length", g.length, "in");
-    require_in_range(f + ".cusp_left", g.cusp_left, -6.0, 6.0, "in");
-    require_in_range(f + ".cusp_right", g.cusp_right, -6.0, 6.0, "in");
-    require_in_range(f + ".low_joint_left", g.low_joint_left, -3.0, 3.0, "in");
-    require_in_range(f + ".low_joint_right", g.low_joint_right, -3.0, 3.0, "in");
-    require_in_range(f + ".sine_double_amplitude", g.sine_double_amplitude, 0.0, 12.0, "in");
+    require_in_range(f + ".cusp_left", g.cusp_left, kCuspRange.lo, kCuspRange.hi, "in");
+    require_in_range(f + ".cusp_right", g.cusp_right, kCuspRange.lo, kCuspRange.hi, "in");
+    require_in_range(f + ".low_joint_left", g.low_joint_left, kLowJointRange.lo, kLowJointRange.hi, "in");
+    require_in_range(f + ".low_joint_right", g.low_joint_right, kLowJointRange.lo, kLowJointRange.hi, "in");
+    require_in_range(f + ".sine_double_amplitude", g.sine_double_amplitude, kSineDoubleAmplitudeRange.lo, kSineDoubleAmplitudeRange.hi, "in");
     starts_.push_back(s);
     s += g.length;
   }

@@ -125,22 +125,23 @@ struct FieldDoc {
 /// in words).
 template <class V>
 void visit_fields(TrackScenario& t, V&& v) {
-  v.number(FieldDoc{"curve_deg", "deg", "degree of curve D (per 100 ft chord); 0 = tangent"}, t.curve_deg, 0.0, 30.0);
+  v.number(FieldDoc{"curve_deg", "deg", "degree of curve D (per 100 ft chord); 0 = tangent"}, t.curve_deg, track::kCurveDegRange.lo, track::kCurveDegRange.hi);
   v.choice(FieldDoc{"curve_direction", "", "which way the curve turns: right (the left rail is the outer, as in the report's runs) or left"},
            t.curve_direction);
   v.optional_number(FieldDoc{"balance_speed_mph", "mph", "superelevation for balance at this speed (used when superelevation_in is null)"},
                     t.balance_speed_mph, 0.0, 150.0);
   v.optional_number(FieldDoc{"superelevation_in", "in", "superelevation E of the outer rail; wins over balance_speed_mph when set"},
-                    t.superelevation_in, -10.0, 10.0);
+                    t.superelevation_in, track::kSuperelevationRange.lo, track::kSuperelevationRange.hi);
   v.number(FieldDoc{"elevation_base_in", "in", "2B of the unbalance eps = v^2/gR - E/2B (58 in reproduces Table 5.2-1)"},
-           t.elevation_base_in, 40.0, 80.0);
-  v.number(FieldDoc{"gauge_min_in", "in", "gauge between joints"}, t.gauge_min_in, 54.0, 60.0);
+           t.elevation_base_in, track::kElevationBaseRange.lo, track::kElevationBaseRange.hi);
+  v.number(FieldDoc{"gauge_min_in", "in", "gauge between joints"}, t.gauge_min_in, track::kGaugeRange.lo, track::kGaugeRange.hi);
   v.number_from(FieldDoc{"gauge_max_in", "in", "gauge at the outer rail's cusped joints (at least gauge_min_in; equal: no cusps)"},
-                t.gauge_max_in, t.gauge_min_in, 54.0, 60.0);
+                t.gauge_max_in, t.gauge_min_in, track::kGaugeRange.lo, track::kGaugeRange.hi);
   v.number(FieldDoc{"crosslevel_cusp_in", "in", "depth of the staggered low joints of both rails"}, t.crosslevel_cusp_in, 0.0, 3.0);
   v.number(FieldDoc{"sine_wavelength_ft", "ft", "sinusoidal alignment wavelength"}, t.sine_wavelength_ft, 1.0, 1000.0);
   v.number(FieldDoc{"sine_double_amplitude_in", "in", "sinusoidal alignment peak to peak, both rails at constant gauge (0 = none)"},
-           t.sine_double_amplitude_in, 0.0, 12.0);
+           t.sine_double_amplitude_in, track::kSineDoubleAmplitudeRange.lo,
+           track::kSineDoubleAmplitudeRange.hi);
   v.number(FieldDoc{"rail_length_ft", "ft", "rail length L"}, t.rail_length_ft, 1.0, 400.0);
   v.choice(FieldDoc{"joints", "", "staggered (by L/2 between the rails) or symmetric joints"}, t.joints);
   v.number(FieldDoc{"lateral_joint_length_in", "in", "x_J of the cusps' exponential shape (App. B.3.7)"},
@@ -161,7 +162,7 @@ void visit_fields(TrackScenario& t, V&& v) {
          t.geometry_file);
   v.random(FieldDoc{"random", "", "random irregularities from the FRA track-class spectra, added from the start of the track; null: none"},
            t.random);
-  v.segments(FieldDoc{"segments", "", "an explicit layout instead of lead-in + perturbed (overrides gauge_max_in and crosslevel_cusp_in)"},
+  v.segments(FieldDoc{"segments", "", "an explicit layout instead of lead-in + perturbed (replaces gauge_max_in, crosslevel_cusp_in, sine_double_amplitude_in and the rail-length counts)"},
              t.segments);
 }
 

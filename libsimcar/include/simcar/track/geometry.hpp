@@ -55,6 +55,19 @@ struct Segment {
   double sine_double_amplitude = 0;  ///< peak-to-peak sinusoidal alignment of both rails
 };
 
+/// The ranges a track accepts, in one place: Geometry checks a TrackSpec against them, and the
+/// scenario's field list (scenario/scenario.hpp) gives them to the loader and the schema.
+struct Range {
+  double lo, hi;
+};
+inline constexpr Range kCurveDegRange{0.0, 30.0};              ///< deg
+inline constexpr Range kSuperelevationRange{-10.0, 10.0};      ///< in
+inline constexpr Range kElevationBaseRange{40.0, 80.0};        ///< in
+inline constexpr Range kGaugeRange{54.0, 60.0};                ///< in
+inline constexpr Range kCuspRange{-6.0, 6.0};                  ///< in, a segment's cusp
+inline constexpr Range kLowJointRange{-3.0, 3.0};              ///< in, a segment's low joint
+inline constexpr Range kSineDoubleAmplitudeRange{0.0, 12.0};   ///< in
+
 /// Everything that defines a track. Units: in, degrees of curvature.
 struct TrackSpec {
   double curve_deg = 0;                              ///< D, degrees per 100 ft chord (0 = tangent)
