@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "html.hpp"
 #include "simcar/version.hpp"
 
 namespace simcar {
@@ -107,20 +108,7 @@ const char* kEnvelopePageJs = R"SIMCARJS(
 })();
 )SIMCARJS";
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else
-      o += c;
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return html_escape(s); }
 
 std::string fmt(const json& v, int digits = 4) {
   if (v.is_null()) return "-";

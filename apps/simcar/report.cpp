@@ -15,6 +15,7 @@
 #include "simcar/run/expected.hpp"
 #include "simcar/run/summary.hpp"
 #include "simcar/io/files.hpp"
+#include "html.hpp"
 #include "simcar/version.hpp"
 
 namespace simcar {
@@ -71,20 +72,7 @@ json read_trace(const fs::path& csv) {
   return {{"columns", columns}, {"rows", rows}};
 }
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else
-      o += c;
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return html_escape(s); }
 
 std::string fmt(double v, int digits = 4) {
   std::ostringstream s;
