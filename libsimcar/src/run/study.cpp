@@ -324,18 +324,12 @@ json limit_json(const LimitResult& r) {
 
 namespace {
 
-// a finished run's result read back from its summary.json (for --resume); nullopt unless the
-// file is whole and was made by the same scenario
-std::optional<RunResult> finished_run(const fs::path& summary, const Scenario& s) try {
+// a finished run's summary.json is still whole and was made by this scenario (for --resume)
+bool summary_matches(const fs::path& summary, const Scenario& s) try {
   std::error_code ec;
-  if (!fs::exists(summary, ec)) return std::nullopt;
-  RunResult r;
-  static_cast<RunSummary&>(r) = read_summary(summary.string());
-  if (to_json_string(r.scenario) != to_json_string(s)) return std::nullopt;
-  r.peak_axle1_left_force_lbf = r.peak(output::Channel::axle1_left_lateral_force_lbf).max;
-  return r;
+  return fs::exists(summary, ec) && to_json_string(read_summary(summary.string()).scenario) == to_json_string(s);
 } catch (const InputError&) {  // a damaged file: run again
-  return std::nullopt;
+  return false;
 }
 
 }  // namespace
@@ -982,7 +976,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     if (opt.resume)
       if (auto rec = read_record(rec_file, p.run_hash[i]); rec && rec->at("ok") == true) {
         // the record is written after the run's files: its summary must still be there, whole
-        if (finished_run(fs::path(p.runs[i].options.out_dir) / "summary.json", p.runs[i].scenario)) {
+        if (summary_matches(fs::path(p.runs[i].options.out_dir) / "summary.json", p.runs[i].scenario)) {
           run_rows[i] = rec->at("row");
           run_csv[i] = rec->value("csv", "");
           ++o.runs_reused;

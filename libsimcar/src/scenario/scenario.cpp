@@ -218,13 +218,11 @@ struct FieldReader {
   void choice(const FieldDoc& f, E& v) const {
     const json& j = at(f);
     if (!j.is_string()) r.fail(path(f), "expected one of " + choice_list<E>() + ", got " + io::brief(j));
-    const std::string text = j.get<std::string>();
-    for (const auto& c : choices(E{}))
-      if (text == c.name) {
-        v = c.value;
-        return;
-      }
-    r.fail(path(f), "'" + text.substr(0, 80) + "' is not one of " + choice_list<E>());
+    try {
+      v = parse_choice<E>(path(f), j.get<std::string>());
+    } catch (const InputError& e) {  // the same words, with the source
+      r.fail(path(f), std::string(e.what()).substr(path(f).size() + 2));
+    }
   }
   void segments(const FieldDoc& f, std::vector<track::Segment>& v) const {
     const json& segs = at(f);
@@ -422,7 +420,7 @@ struct SchemaWriter {
     props[f.key] = {{"type", {"number", "null"}},
                     {"minimum", lo},
                     {"maximum", hi},
-                    {"default", optional_number_json(v)},
+                    {"default", simcar::optional_number(v)},
                     {"description", described(f)}};
   }
   void integer(const FieldDoc& f, const int& v, int lo, int hi) const {
@@ -460,7 +458,6 @@ struct SchemaWriter {
                     {"additionalProperties", false},
                     {"properties", rp}};
   }
-  static json optional_number_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 };
 
 json group(const json& props, const char* description) {
