@@ -9,7 +9,8 @@
 /// the negative direction of its local coordinate, i.e. the report's F_yA, F_zA, T_xA, T_zA,
 /// T_RA, which enter the body equations with a minus (App. B.2). A positive local coordinate
 /// gives a positive (restoring) value.
-///   lateral:  y_local  = body at the centreplate minus bolster, in (App. B.3.2)
+///   lateral:  y_local  = body at the centreplate minus the truck's lateral coordinate y_T, in (App. B.3.2;
+///             the bolster moves laterally with the body: this is its shift on the side frames)
 ///   vertical: z_local  = extension of one spring group from static, in (App. B.3.3)
 ///   roll:     phi_R    = body roll minus bolster roll, rad (App. B.3.4)
 ///   yaw:      psi_local_dot = body minus bolster yaw rate, rad/s (App. B.3.5)
