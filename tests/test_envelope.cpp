@@ -13,12 +13,37 @@
 #include <stdexcept>
 #include <string>
 
+#include "simcar/core/bisect.hpp"
 #include "simcar/core/error.hpp"
 #include "simcar/run/envelope.hpp"
 #include "simcar/track/part213.hpp"
 
 using namespace simcar;
 namespace fs = std::filesystem;
+
+TEST_CASE("bisect: the bracket every search narrows, either way round, and always ending", "[envelope][bisect]") {
+  int calls = 0;
+  const auto below = [&](double x) { return ++calls, x < 0.3; };
+  const auto [lo, hi] = bisect(0.0, 1.0, 1e-3, below);
+  CHECK(lo < 0.3);
+  CHECK(hi >= 0.3);
+  CHECK(hi - lo <= 1e-3);
+  CHECK(hi - lo > 0.5e-3);  // stopped at the first width within the tolerance: 2^-10
+  CHECK(calls == 10);
+  // reversed: the predicate holds at lo = 1
+  const auto [lo2, hi2] = bisect(1.0, 0.0, 1e-3, [](double x) { return x > 0.3; });
+  CHECK(lo2 > 0.3);
+  CHECK(hi2 <= 0.3);
+  CHECK(lo2 - hi2 <= 1e-3);
+  // a zero tolerance ends on the count
+  calls = 0;
+  bisect(0.0, 1.0, 0.0, below, 25);
+  CHECK(calls == 25);
+  // the tolerance's floor: 1e-9 of the range's larger end, at least 1e-9
+  CHECK(bisect_tolerance(0.0, -2.0, 1e12) == Approx(1e3));
+  CHECK(bisect_tolerance(0.0, 0.0, 0.5) == Approx(1e-9));
+  CHECK(bisect_tolerance(0.01, 0.0, 0.5) == 0.01);
+}
 
 TEST_CASE("class_verdict: keeps, does not keep, undecided, with the margin as limit - allowance", "[envelope]") {
   // bracketed: limit = midpoint 57.625; the class allows 57.5 -> keeps by 0.125

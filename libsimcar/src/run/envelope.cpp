@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 
+#include "simcar/core/bisect.hpp"
 #include "simcar/core/error.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/output/criteria.hpp"
@@ -383,17 +384,14 @@ ClassVerdict class_allowance(const EnvelopeVariable& v, const Scenario& base, in
     return c;
   }
   // bisection to 0.0001 in (far below the regulation's 1/8 in steps): lo passes, hi does not
-  double lo = v.from, hi = top;
   std::vector<track::Exception> at_hi = at_to;
-  for (int k = 0; hi - lo > 1e-4 && k < 60; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    auto ex = exceptions(mid);
-    if (ex.empty())
-      lo = mid;
-    else
-      hi = mid, at_hi = std::move(ex);
-  }
-  c.allowance = lo;
+  const auto passes = [&](double x) {  // keeps the exceptions of the last value that failed
+    auto ex = exceptions(x);
+    if (ex.empty()) return true;
+    at_hi = std::move(ex);
+    return false;
+  };
+  c.allowance = bisect(v.from, top, 1e-4, passes, 60).first;
   c.governing_rule = rules(at_hi);
   return c;
 }
@@ -443,22 +441,13 @@ EnvelopeSearch search_limit(const EnvelopeVariable& v, double tol, const Scenari
     return out;
   }
   mark_trip(v.to);
-  // find_limit's bisection (study.cpp): the tolerance bounded below by the range's scale, the
-  // probes by a count, so the search always ends
-  const double floor = 1e-9 * std::max({std::fabs(v.from), std::fabs(v.to), 1.0});
-  const double t = std::max(tol, floor);
-  double lo = v.from, hi = v.to;
-  for (int n = 0; hi - lo > t && n < 200; ++n) {
-    const double mid = 0.5 * (lo + hi);
-    if (probe(mid)) {
-      hi = mid;
-      mark_trip(mid);
-    } else {
-      lo = mid;
-    }
-  }
   out.status = "bracketed";
-  out.safe = lo;
+  const auto safe = [&](double x) {  // a trip narrows the bracket from above
+    if (!probe(x)) return true;
+    mark_trip(x);
+    return false;
+  };
+  out.safe = bisect(v.from, v.to, bisect_tolerance(tol, v.from, v.to), safe).first;
   return out;
 }
 

@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "simcar/core/bisect.hpp"
 #include "simcar/core/error.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/io/files.hpp"
@@ -284,17 +285,8 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir) {
     out.note = std::string("the measure is ") + (at_lo ? "crossed" : "not crossed") + " at both ends of the range";
     return out;
   }
-  // the tolerance is bounded below by the range's scale, and the probes by a count, so the
-  // search always ends
-  const double floor = 1e-9 * std::max({std::fabs(search.from), std::fabs(search.to), 1.0});
-  const double tol = std::max(search.tol, floor);
-  for (int probes = 0; std::fabs(hi - lo) > tol && probes < 200; ++probes) {
-    const double mid = 0.5 * (lo + hi);
-    if (probe(mid) == at_lo)
-      lo = mid;
-    else
-      hi = mid;
-  }
+  std::tie(lo, hi) = bisect(lo, hi, bisect_tolerance(search.tol, search.from, search.to),
+                            [&](double mid) { return probe(mid) == at_lo; });
   out.bracket_low = lo;
   out.bracket_high = hi;
   out.critical_value = 0.5 * (lo + hi);
