@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages simcar needs to build, when any is missing; with the argument
+# Installs the Debian 12 packages simcar needs to build (libjs-chart.js: Chart.js, inlined into the
+# report and envelope pages), when any is missing; with the argument
 # `test`, also what the tests need (Debian's chromium for the report page test, clang and its
 # libFuzzer runtime for the fuzz run, slurm-wlm and munge for the Slurm job array test, pybind11,
 # Python, pytest, NumPy and matplotlib for the Python package and its example, HDF5 and h5py for
@@ -7,7 +8,7 @@
 # Idempotent; run as root (as on a fresh Debian 12 machine) or with sudo available.
 set -euo pipefail
 
-packages=(cmake make g++ libeigen3-dev libboost-dev nlohmann-json3-dev catch2 libbenchmark-dev)
+packages=(cmake make g++ libeigen3-dev libboost-dev nlohmann-json3-dev catch2 libbenchmark-dev libjs-chart.js)
 [[ "${1:-}" == "test" ]] && packages+=(chromium clang libclang-rt-14-dev slurm-wlm munge pybind11-dev python3-dev
                                        python3-pytest python3-numpy python3-matplotlib libhdf5-dev python3-h5py)
 missing=()

@@ -1,10 +1,25 @@
 # apps/: thin command-line drivers over the library. apps/simcar/ is the `simcar` command:
 # main.cpp (the subcommands) and report.cpp (a study's report.html, layout only: the
 # comparison with the report's stated results is run/expected.hpp's).
-# the report page's script, embedded as a string (simcar/report.cpp)
-file(READ simcar/report_page.js REPORT_PAGE_JS)
-configure_file(simcar/report_page_js.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/report_page_js.hpp" @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS simcar/report_page.js)
+
+# --- the HTML pages' scripts (report.html, envelope.html) ------------------------------------
+# Chart.js 3 from Debian's libjs-chart.js, the shared plotting (simcar/plot.js) and each page's
+# own script are embedded at configure time into generated/page_scripts.hpp, so that each page
+# stays one file that works offline. Nothing is downloaded.
+find_file(SIMCAR_CHARTJS NAMES chart.min.js PATHS /usr/share/javascript/chart.js NO_DEFAULT_PATH
+          DOC "Chart.js 3 UMD build (chart.min.js), from Debian's libjs-chart.js")
+if(NOT SIMCAR_CHARTJS OR NOT EXISTS "${SIMCAR_CHARTJS}")
+  message(FATAL_ERROR "Chart.js not found (/usr/share/javascript/chart.js/chart.min.js): the report and envelope "
+                      "pages embed it. Install Debian's libjs-chart.js (apt-get install libjs-chart.js, or "
+                      "bash .ci/setup.sh), or set -DSIMCAR_CHARTJS=/path/to/chart.min.js (Chart.js 3, UMD build).")
+endif()
+include(simcar/embed_scripts.cmake)
+simcar_embed_scripts("${CMAKE_CURRENT_BINARY_DIR}/generated/page_scripts.hpp"
+                     ChartJs "${SIMCAR_CHARTJS}"
+                     PlotJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/plot.js"
+                     ReportPageJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/report_page.js"
+                     EnvelopePageJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/envelope_page.js")
+# --- end of the pages' scripts -----------------------------------------------------------------
 
 add_executable(simcar_cli simcar/main.cpp simcar/report.cpp simcar/envelope_page.cpp)
 set_target_properties(simcar_cli PROPERTIES OUTPUT_NAME simcar)

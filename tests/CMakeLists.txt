@@ -54,15 +54,16 @@ if(TARGET simcar_cli)
   set_tests_properties(app.run_bad_set PROPERTIES WILL_FAIL TRUE)
   # a study and its report page, loaded in headless Chromium (the test command installs it)
   find_program(CHROMIUM NAMES chromium chromium-browser)
+  find_program(SIMCAR_PAGE_PYTHON NAMES python3)  # the pages' screenshot and trace checks (standard library)
   if(CHROMIUM)
     add_test(NAME report.page_in_chromium
-      COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM}
+      COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM} -DPYTHON=${SIMCAR_PAGE_PYTHON}
               -DSTUDY=${CMAKE_CURRENT_SOURCE_DIR}/data/quick-study.json
               -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/quick-study -P ${CMAKE_CURRENT_SOURCE_DIR}/run_report_page.cmake)
     set_tests_properties(report.page_in_chromium PROPERTIES TIMEOUT 600)
     # a tiny envelope (2 speeds x 2 curves x 1 variable, coarse tolerance) and its page
     add_test(NAME report.envelope_page_in_chromium
-      COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM}
+      COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM} -DPYTHON=${SIMCAR_PAGE_PYTHON}
               -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/envelope-page -P ${CMAKE_CURRENT_SOURCE_DIR}/run_envelope_page.cmake)
     set_tests_properties(report.envelope_page_in_chromium PROPERTIES TIMEOUT 300)
   else()

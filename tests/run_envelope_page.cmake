@@ -1,6 +1,7 @@
 # Runs a tiny envelope (simcar envelope), checks its files, then loads envelope.html in headless
-# Chromium (Debian's chromium) and checks what the page's script reports: it ran without
-# errors and every plot has data.
+# Chromium (Debian's chromium) and checks what the page's script reports (it ran without
+# errors, its plot has data and was drawn by Chart.js, zoom and CSV work), its console and a
+# screenshot.
 file(REMOVE_RECURSE "${OUT_DIR}")
 execute_process(COMMAND "${SIMCAR}" envelope --speeds 12:16:4 --curves 0,10 --vars gauge --tol 0.25
                         --set track.perturbed_rail_lengths=3 --jobs 2 --out "${OUT_DIR}" RESULT_VARIABLE rc)
@@ -24,16 +25,10 @@ execute_process(COMMAND "${SIMCAR}" envelope --speeds 12:16:4 --curves 0,10 --va
 if(NOT rc EQUAL 0 OR NOT resumed MATCHES " 0 runs, 4 searches read back, 0 failed")
   message(FATAL_ERROR "simcar envelope --resume exited with ${rc} or reran searches:\n${resumed}")
 endif()
-execute_process(COMMAND "${CHROMIUM}" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run
-                        --disable-background-networking --disable-component-update --disable-sync
-                        "--user-data-dir=${OUT_DIR}/chromium-profile" --dump-dom "file://${OUT_DIR}/envelope.html"
-                OUTPUT_VARIABLE dom ERROR_QUIET RESULT_VARIABLE rc TIMEOUT 120)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "chromium exited with ${rc}")
-endif()
-string(REGEX MATCH "<body[^>]*>" body "${dom}")
-message(STATUS "envelope page: ${body}")
-if(NOT body MATCHES "data-status=\"ok\"" OR NOT body MATCHES "data-errors=\"0\"" OR NOT body MATCHES "data-empty-plots=\"0\""
-   OR NOT body MATCHES "data-plots=\"1\"")
-  message(FATAL_ERROR "the envelope page did not load cleanly: ${body}")
+# the page in headless Chromium (check_page_in_chromium.cmake): the DOM after the script, the
+# console, a screenshot; one plot (one variable)
+include("${CMAKE_CURRENT_LIST_DIR}/check_page_in_chromium.cmake")
+simcar_check_page("${OUT_DIR}/envelope.html" envelope 1)
+if(NOT page_body MATCHES "data-plots=\"1\"")
+  message(FATAL_ERROR "the envelope page has not one plot: ${page_body}")
 endif()

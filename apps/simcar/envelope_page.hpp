@@ -1,8 +1,9 @@
 #pragma once
 /// \file envelope_page.hpp
 /// The page of an envelope (simcar envelope): DIR/envelope.html, one self-contained page
-/// (inline data, SVG drawn by a small script, no network). Per variable: the limit against
-/// curvature with each class's allowance drawn as a dashed line, and the table of verdicts.
+/// (inline data, Chart.js and the shared plotting of plot.js inlined, no network). Per variable:
+/// the limit against curvature with each class's allowance drawn as a dashed line (zoom, read-out,
+/// CSV export), and the table of verdicts.
 /// Layout only: every number is the library's (run/envelope.hpp).
 
 #include <string>

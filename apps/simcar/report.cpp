@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <filesystem>
 #include <fstream>
@@ -10,10 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "report_page_js.hpp"  // generated from report_page.js
 #include "simcar/core/error.hpp"
 #include "simcar/run/expected.hpp"
 #include "simcar/run/summary.hpp"
+#include "simcar/scenario/scenario.hpp"
+#include "simcar/track/geometry.hpp"
+#include "simcar/core/units.hpp"
 #include "simcar/io/files.hpp"
 #include "html.hpp"
 #include "simcar/version.hpp"
@@ -25,7 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// the channels a run's trace keeps for the page (every tenth row of timeseries.csv)
+// the channels a run's trace keeps for the page (distance first)
 const char* kTraceChannels[] = {"distance_ft",
                                 "axle1_lateral_in",
                                 "axle1_semi_clearance_in",
@@ -41,35 +44,117 @@ const char* kTraceChannels[] = {"distance_ft",
                                 "axle1_right_drop_distance_in",
                                 "body_roll_deg"};
 
-json read_trace(const fs::path& csv) {
+// A trace keeps every row of timeseries.csv when it has at most kTraceRows; a longer one is cut
+// into kTraceRows / 2 buckets of consecutive rows, and each bucket gives two rows: per channel its
+// smallest and largest value in the order they occur, at the bucket's first and last distance.
+// So every peak keeps its value (drawn at most one bucket from where it was), and a trace stays
+// bounded whatever the run's length and output interval (docs/study.md "The report page").
+constexpr std::size_t kTraceRows = 1000;
+
+// a value of the page's data: rounded to 1e-4 and to 6 significant digits, null when not finite
+void put_number(std::string& o, double v) {
+  if (!std::isfinite(v)) {
+    o += "null";
+    return;
+  }
+  const double r = std::round(v * 1e4) / 1e4;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", r == 0.0 ? 0.0 : r);
+  o += buf;
+}
+void put_array(std::string& o, const std::vector<double>& v) {
+  o += '[';
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (k) o += ',';
+    put_number(o, v[k]);
+  }
+  o += ']';
+}
+
+// The rail joints of a run's track between two distances (ft): the library's own positions
+// (track::Geometry::joints: the joints of the laid-out segments, from the rail length and the
+// stagger). None for a geometry file's track (its joints are not the model's).
+std::optional<std::pair<std::vector<double>, std::vector<double>>> joints_ft(const Scenario& s, double from_ft,
+                                                                             double to_ft) {
+  if (!s.track.geometry_file.empty()) return std::nullopt;
+  track::TrackSpec spec = track_spec(s, s.vehicle);
+  spec.random.reset();  // the joints do not depend on the random track: not generated for this
+  const track::Geometry g(spec);
+  std::pair<std::vector<double>, std::vector<double>> out;
+  for (bool left : {true, false})
+    for (double j : g.joints(left, units::ft_to_in(from_ft), units::ft_to_in(to_ft)))
+      (left ? out.first : out.second).push_back(units::in_to_ft(j));
+  return out;
+}
+
+// The trace of a run as the page's JSON text ({"columns", "values": one array per column, "rows":
+// rows of the file, "bucket": rows per bucket (1: every row), "joints": {"left", "right"} ft or
+// null}), or nullopt when the file is missing or lacks a channel.
+std::optional<std::string> read_trace(const fs::path& csv, const Scenario* scenario) {
   std::ifstream in(csv);
-  if (!in) return nullptr;
+  if (!in) return std::nullopt;
   std::string header;
   std::getline(in, header);
   std::vector<std::string> names;
   std::stringstream hs(header);
   for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  std::vector<int> pick;
-  json columns = json::array();
+  std::vector<std::size_t> pick;
   for (const char* c : kTraceChannels) {
     const auto it = std::find(names.begin(), names.end(), c);
-    if (it == names.end()) return nullptr;
-    pick.push_back(static_cast<int>(it - names.begin()));
-    columns.push_back(c);
+    if (it == names.end()) return std::nullopt;
+    pick.push_back(static_cast<std::size_t>(it - names.begin()));
   }
-  json rows = json::array();
-  std::string line;
-  for (long k = 0; std::getline(in, line); ++k) {
-    if (k % 10 != 0) continue;
-    std::vector<double> v;
+  const std::size_t nc = pick.size();
+  std::vector<std::vector<double>> col(nc);
+  std::vector<double> v;
+  for (std::string line; std::getline(in, line);) {
+    v.clear();
     std::stringstream ls(line);
     for (std::string f; std::getline(ls, f, ',');) v.push_back(std::strtod(f.c_str(), nullptr));
-    json row = json::array();
-    for (int p : pick)
-      row.push_back(p < static_cast<int>(v.size()) ? std::round(v[static_cast<std::size_t>(p)] * 1e4) / 1e4 : 0.0);
-    rows.push_back(row);
+    for (std::size_t c = 0; c < nc; ++c) col[c].push_back(pick[c] < v.size() ? v[pick[c]] : 0.0);
   }
-  return {{"columns", columns}, {"rows", rows}};
+  const std::size_t n = col[0].size();
+  const std::size_t buckets = kTraceRows / 2;
+  const std::size_t bucket = n <= kTraceRows ? 1 : (n + buckets - 1) / buckets;
+  if (bucket > 1) {
+    std::vector<std::vector<double>> out(nc);
+    for (std::size_t b0 = 0; b0 < n; b0 += bucket) {
+      const std::size_t b1 = std::min(n, b0 + bucket);
+      if (b1 - b0 == 1) {
+        for (std::size_t c = 0; c < nc; ++c) out[c].push_back(col[c][b0]);
+        continue;
+      }
+      out[0].push_back(col[0][b0]);
+      out[0].push_back(col[0][b1 - 1]);
+      for (std::size_t c = 1; c < nc; ++c) {
+        const auto first = col[c].begin() + static_cast<std::ptrdiff_t>(b0),
+                   last = col[c].begin() + static_cast<std::ptrdiff_t>(b1);
+        const auto [lo, hi] = std::minmax_element(first, last);
+        out[c].push_back(lo < hi ? *lo : *hi);
+        out[c].push_back(lo < hi ? *hi : *lo);
+      }
+    }
+    col.swap(out);
+  }
+  std::string o =
+      "{\"columns\":" + json(std::vector<std::string>(std::begin(kTraceChannels), std::end(kTraceChannels))).dump() +
+      ",\"rows\":" + std::to_string(n) + ",\"bucket\":" + std::to_string(bucket) + ",\"values\":[";
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (c) o += ',';
+    put_array(o, col[c]);
+  }
+  o += "],\"joints\":";
+  const auto joints = scenario != nullptr && n > 0 ? joints_ft(*scenario, col[0].front(), col[0].back()) : std::nullopt;
+  if (joints) {
+    o += "{\"left\":";
+    put_array(o, joints->first);
+    o += ",\"right\":";
+    put_array(o, joints->second);
+    o += '}';
+  } else {
+    o += "null";
+  }
+  return o + '}';
 }
 
 std::string esc(const std::string& s) { return html_escape(s); }
@@ -99,13 +184,16 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
   constexpr std::size_t kTracedRuns = 400;
   std::size_t traced = 0;
   json runs = json::array();
+  std::string traces = "{";  // run id -> trace (JSON text, read_trace), for window.SIMCAR_TRACES
   for (const json& r : results.at("runs")) {
     json e = {{"id", r.at("id")}, {"status", r.at("status")}, {"description", r.value("description", "")}};
     if (r.at("status") != "failed") {
       const fs::path sp = dir / "runs" / r.at("id").get<std::string>() / "summary.json";
       std::error_code ec;
+      std::optional<RunSummary> summary;
       if (fs::exists(sp, ec)) {
-        const RunSummary s = read_summary(sp.string());
+        summary = read_summary(sp.string());
+        const RunSummary& s = *summary;
         const TrackScenario& t = s.scenario.track;
         e["curve_deg"] = t.curve_deg;
         e["gauge_min_in"] = t.gauge_min_in;
@@ -125,8 +213,11 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
                     : cusp > 0                     ? "cusp"
                                                    : "steady";
       }
-      e["trace"] = traced++ < kTracedRuns ? read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv")
-                                          : json(nullptr);
+      if (traced++ < kTracedRuns) {
+        const auto t = read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv",
+                                  summary ? &summary->scenario : nullptr);
+        if (t) traces += (traces.size() > 1 ? "," : "") + json(r.at("id")).dump() + ":" + *t;
+      }
     }
     runs.push_back(e);
   }
@@ -142,11 +233,12 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
   std::vector<Row> rows;
   if (!expected_path.empty())
     for (const StatedResult& r : compare_stated_results(out_dir, expected_path))
-      rows.push_back({r.section, r.statement, r.report, r.ours, r.verdict,
-                      r.verdict == r.expected_verdict || r.verdict == "n/a"
-                          ? r.note
-                          : r.note + (r.note.empty() ? "" : "; ") + "CHANGED: the expected file says " + r.expected_verdict,
-                      r.before, r.before_verdict});
+      rows.push_back(
+          {r.section, r.statement, r.report, r.ours, r.verdict,
+           r.verdict == r.expected_verdict || r.verdict == "n/a"
+               ? r.note
+               : r.note + (r.note.empty() ? "" : "; ") + "CHANGED: the expected file says " + r.expected_verdict,
+           r.before, r.before_verdict});
 
   // --- the limit tables beside the report's -------------------------------------------------
   json gauge_limits = json::array(), sine_limits = json::array();
@@ -207,8 +299,10 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
   }
   table << "</table>";
   std::string payload = data.dump();
+  traces += '}';
   // keep the embedded JSON from closing its script element
-  for (std::size_t p = 0; (p = payload.find("</", p)) != std::string::npos; p += 3) payload.replace(p, 2, "<\\/");
+  for (std::string* text : {&payload, &traces})
+    for (std::size_t p = 0; (p = text->find("</", p)) != std::string::npos; p += 3) text->replace(p, 2, "<\\/");
 
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>simcar: "
@@ -216,19 +310,19 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
        << "body{font-family:sans-serif;margin:1.5em;max-width:1500px}table{border-collapse:collapse;margin:1em 0}"
        << "td,th{border:1px solid #bbb;padding:3px 7px;font-size:13px;text-align:left}"
        << "tr.agrees td:nth-child(5){color:#1a7f1a}tr.differs td:nth-child(5){color:#b00;font-weight:bold}"
-       << "tr.calibrated td:nth-child(5){color:#a60}svg.plot{margin:4px;border:1px solid #eee}"
-       << ".title{font-size:12px;font-weight:bold}.tick{font-size:10px;fill:#555}.label{font-size:11px}"
-       << ".legend{font-size:10px}.frame{fill:none;stroke:#999}</style></head><body>\n"
+       << "tr.calibrated td:nth-child(5){color:#a60}#run-overlay{vertical-align:top}" << plot_style()
+       << "</style></head><body>\n"
        << "<h1>simcar: " << esc(results.value("study", "study")) << "</h1><p>" << esc(results.value("description", ""))
        << "</p><p>simcar " << version_string() << ". " << runs.size() << " runs, " << limit.size()
        << " limit searches. Stated results: " << agree << " agree, " << differ << " differ.</p>\n"
        << "<h2>The report's stated results</h2>" << table.str() << "\n<h2>Gauge limits (§6.1.3)</h2>"
        << gauge_table.str() << "\n<h2>Critical sinusoid amplitudes (§6.1.5)</h2>" << sine_table.str()
        << "\n<h2>Time histories (Figs. 5.2-1 to 5.2-11)</h2><p>run <select id=\"run-select\"></select> <span "
-          "id=\"history-title\"></span></p><div id=\"histories\"></div>\n<h2>The study</h2><div "
-          "id=\"study-plots\"></div>\n"
-       << "<script>window.SIMCAR_DATA=" << payload << ";</script>\n<script>" << kReportPageJs << "</script>\n"
-       << "</body></html>\n";
+          "id=\"history-title\"></span></p><p>overlay runs (ctrl-click to pick several) <select id=\"run-overlay\" "
+          "multiple size=\"4\"></select> <button id=\"overlay-clear\">no overlay</button></p><div "
+          "id=\"histories\"></div>\n<h2>The study</h2><div id=\"study-plots\"></div>\n"
+       << "<script>window.SIMCAR_DATA=" << payload << ";\nwindow.SIMCAR_TRACES=" << traces << ";</script>\n"
+       << page_scripts_html(page_scripts::kReportPageJs) << "</body></html>\n";
   io::write_file_whole((dir / "report.html").string(), html.str());
 }
 

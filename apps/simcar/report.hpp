@@ -1,11 +1,13 @@
 #pragma once
 /// \file report.hpp
-/// The report of a study: DIR/report.html, one self-contained page (inline data, SVG drawn by
-/// a small script, no network): the comparison with each stated result of the 1983 report
-/// (rows of an expected file, run/expected.hpp) with a verdict, the regenerated limit tables
-/// beside the report's, and the plots (time histories of any run, peak force against gauge and
-/// friction, the wheel-drop cross plot with the rail-restraint line, wavelength plots, roll
-/// against speed rising and falling).
+/// The report of a study: DIR/report.html, one self-contained page (inline data, Chart.js and
+/// the shared plotting of plot.js inlined, no network): the comparison with each stated result
+/// of the 1983 report (rows of an expected file, run/expected.hpp) with a verdict, the
+/// regenerated limit tables beside the report's, and the plots (time histories of any run with
+/// its rail joints and other runs overlaid, peak force against gauge and friction, the
+/// wheel-drop cross plot with the rail-restraint line, wavelength plots, roll against speed
+/// rising and falling), each with zoom, a read-out under the cursor and CSV export
+/// (docs/study.md "The report page").
 
 #include <string>
 
