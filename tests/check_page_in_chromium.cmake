@@ -1,6 +1,6 @@
-# simcar_check_page(<html> <name> <plots> [<hash>]): sets page_body (the page's <body> tag); loads one of simcar's HTML pages in headless
-# Chromium (Debian's chromium, ${CHROMIUM}) and checks it (included by run_report_page.cmake and
-# run_envelope_page.cmake):
+# simcar_check_page(<html> <name> <plots> [<hash>]): sets page_body (the page's <body> tag).
+# Loads one of simcar's HTML pages in headless Chromium (Debian's chromium, ${CHROMIUM}) and
+# checks it (included by run_report_page.cmake and run_envelope_page.cmake):
 # - the DOM after the page's script ran (--dump-dom, the page opened as <html>#check&<hash>, which
 #   runs plot.js's self-check): <body> says data-status="ok", no script error, no empty plot, at
 #   least <plots> plots, every plot drawn by Chart.js (a canvas with data-simcar-drawn per plot),

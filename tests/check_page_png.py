@@ -4,8 +4,8 @@ each plot's canvas, at the rectangles the page's script reported, must not be
 blank: enough pixels differ from the white background, and some are in colour (the series;
 the page's grid, ticks and text are grey or black).
 
-Usage: check_page_png.py PNG RECTS [MIN_CHECKED], RECTS as x,y,w,h/x,y,w,h/... Exits 1 with a message naming the plot when a
-canvas is blank, or when fewer than MIN_CHECKED (default 1) canvases lie inside the screenshot.
+Usage: check_page_png.py PNG RECTS [MIN_CHECKED], RECTS as x,y,w,h/x,y,w,h/... Exits 1 with a
+message naming the plot when a canvas is blank, or when fewer than MIN_CHECKED (default 1) canvases lie inside the screenshot.
 Reads the PNG with the standard library alone (zlib; 8-bit RGB or RGBA, not interlaced)."""
 import struct
 import sys

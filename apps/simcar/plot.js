@@ -131,7 +131,8 @@
     const ds = entry.chart.data.datasets;
     const q = (s) => (/[",\n]/.test(s) ? '"' + s.replace(/"/g, '""') + '"' : s);
     const rows = [['series', entry.spec.x, entry.spec.y].map(q).join(',')];
-    (which === 'all' ? ds : [ds[which]]).forEach((d) => d.data.forEach((p) => rows.push(q(d.label) + ',' + p.x + ',' + p.y)));
+    (which === 'all' ? ds : [ds[which]])
+      .forEach((d) => d.data.forEach((p) => rows.push(q(d.label) + ',' + p.x + ',' + p.y)));
     return rows.join('\n') + '\n';
   }
   function download(name, text) {
@@ -190,7 +191,7 @@
     const trace = spec.readout === 'x';
     // room around scattered points (a trace's distance axis ends at its data)
     const axis = (text, grace) => ({type: 'linear', title: {display: true, text}, grid: {color: '#e6e6e6'},
-      ticks: {callback: tick, maxRotation: 0}, grace});
+      ticks: {callback: tick, maxRotation: 0, includeBounds: false}, grace});  // a zoom's ends get no tick of their own
     const chart = new Chart(canvas, {
       type: 'scatter',
       data: {datasets},

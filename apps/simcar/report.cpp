@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <filesystem>
 #include <fstream>
@@ -106,12 +108,22 @@ std::optional<std::string> read_trace(const fs::path& csv, const Scenario* scena
   }
   const std::size_t nc = pick.size();
   std::vector<std::vector<double>> col(nc);
-  std::vector<double> v;
+  // every row's fields up to the last channel kept, only the kept ones parsed (a missing field
+  // reads as 0)
+  const std::size_t last_field = *std::max_element(pick.begin(), pick.end());
+  std::vector<char> wanted(last_field + 1, 0);
+  for (std::size_t f : pick) wanted[f] = 1;
+  std::vector<double> v(last_field + 1);
   for (std::string line; std::getline(in, line);) {
-    v.clear();
-    std::stringstream ls(line);
-    for (std::string f; std::getline(ls, f, ',');) v.push_back(std::strtod(f.c_str(), nullptr));
-    for (std::size_t c = 0; c < nc; ++c) col[c].push_back(pick[c] < v.size() ? v[pick[c]] : 0.0);
+    std::fill(v.begin(), v.end(), 0.0);
+    const char* p = line.c_str();
+    for (std::size_t k = 0; k <= last_field; ++k) {
+      if (wanted[k]) v[k] = std::strtod(p, nullptr);
+      const char* comma = std::strchr(p, ',');
+      if (comma == nullptr) break;
+      p = comma + 1;
+    }
+    for (std::size_t c = 0; c < nc; ++c) col[c].push_back(v[pick[c]]);
   }
   const std::size_t n = col[0].size();
   const std::size_t buckets = kTraceRows / 2;
@@ -321,9 +333,16 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
           "id=\"history-title\"></span></p><p>overlay runs (ctrl-click to pick several) <select id=\"run-overlay\" "
           "multiple size=\"4\"></select> <button id=\"overlay-clear\">no overlay</button></p><div "
           "id=\"histories\"></div>\n<h2>The study</h2><div id=\"study-plots\"></div>\n"
-       << "<script>window.SIMCAR_DATA=" << payload << ";\nwindow.SIMCAR_TRACES=" << traces << ";</script>\n"
-       << page_scripts_html(page_scripts::kReportPageJs) << "</body></html>\n";
-  io::write_file_whole((dir / "report.html").string(), html.str());
+       << "<script>window.SIMCAR_DATA=" << payload << ";\nwindow.SIMCAR_TRACES=";
+  // the traces (most of the page) appended once, into a page sized beforehand: the page and the
+  // traces are the only copies held (docs/performance.md)
+  const std::string tail = ";</script>\n" + page_scripts_html(page_scripts::kReportPageJs) + "</body></html>\n";
+  std::string page = html.str();
+  page.reserve(page.size() + traces.size() + tail.size());
+  page += traces;
+  std::string().swap(traces);
+  page += tail;
+  io::write_file_whole((dir / "report.html").string(), page);
 }
 
 }  // namespace simcar

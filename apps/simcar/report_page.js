@@ -46,7 +46,8 @@
     P.clear(box);
     const run = find(sel.value);
     if (!run || !run.trace) return;
-    const runs = [run].concat([...overlay.selectedOptions].map((o) => find(o.value)).filter((r) => r && r !== run && r.trace));
+    const runs = [run].concat([...overlay.selectedOptions].map((o) => find(o.value))
+      .filter((r) => r && r !== run && r.trace));
     document.getElementById('history-title').textContent = run.description || run.id;
     const many = runs.length > 1;
     const note = runs.map(traceNote).join('; ');
@@ -134,7 +135,8 @@
       });
     });
     const first = P.hashParam('run');
-    sel.value = first && find(first) ? first : D.runs.some((r) => r.id === 'sample') ? 'sample' : (sel.options[0] || {}).value;
+    sel.value = first && find(first) ? first
+      : D.runs.some((r) => r.id === 'sample') ? 'sample' : (sel.options[0] || {}).value;
     const wanted = (P.hashParam('overlay') || '').split(',');
     [...overlay.options].forEach((o) => (o.selected = wanted.includes(o.value)));
     const redraw = () => drawHistories(sel, overlay);
@@ -145,7 +147,8 @@
       redraw();
     });
     redraw();
-    document.body.setAttribute('data-overlaid', String([...overlay.selectedOptions].filter((o) => o.value !== sel.value).length));
+    const overlaid = [...overlay.selectedOptions].filter((o) => o.value !== sel.value).length;
+    document.body.setAttribute('data-overlaid', String(overlaid));
     drawStudyPlots();
   });
 })();
