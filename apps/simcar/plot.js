@@ -135,9 +135,11 @@
       .forEach((d) => d.data.forEach((p) => rows.push(q(d.label) + ',' + p.x + ',' + p.y)));
     return rows.join('\n') + '\n';
   }
+  const csvPrefix = 'data:text/csv;charset=utf-8,';
+  const csvUrl = (text) => csvPrefix + encodeURIComponent(text);
   function download(name, text) {
     const a = el('a', null, document.body);
-    a.href = 'data:text/csv;charset=utf-8,' + encodeURIComponent(text);
+    a.href = csvUrl(text);
     a.download = name;
     a.click();
     a.remove();
@@ -228,13 +230,14 @@
   }
 
   // the checks the headless tests read: charts drawn, none empty, no script error; the CSV of
-  // the first chart holds each of its points; a drag across the first chart zooms it (and its
+  // the first chart holds each of its points (and its data: URL decodes to it); a drag across the first chart zooms it (and its
   // group) and a double-click resets it; where each canvas lies (for the screenshot's check)
   function selfCheck() {
     const e = entries.find((t) => t.chart);
     if (!e) return 'no chart';
     const n = e.chart.data.datasets.reduce((k, d) => k + d.data.length, 0);
-    if (csv(e, 'all').split('\n').length !== n + 2) return 'csv';
+    const text = csv(e, 'all');
+    if (text.split('\n').length !== n + 2 || decodeURIComponent(csvUrl(text).slice(csvPrefix.length)) !== text) return 'csv';
     const r = e.chart.canvas.getBoundingClientRect(), a = e.chart.chartArea;
     const at = (f) => ({clientX: r.left + a.left + f * (a.right - a.left), clientY: r.top + (a.top + a.bottom) / 2,
       button: 0, bubbles: true});
