@@ -4,6 +4,16 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp" @ONLY)
+# the shipped wheel and rail profiles compiled in (contact/profile.hpp, shipped_profile)
+set(simcar_profile_dir "${PROJECT_SOURCE_DIR}/examples/profiles")
+foreach(pair "WHEEL_AAR1B_NEW;wheel-aar1b-new" "WHEEL_AAR1B_WORN;wheel-aar1b-worn" "RAIL_132RE;rail-132re"
+             "RAIL_136RE;rail-136re")
+  list(GET pair 0 var)
+  list(GET pair 1 file)
+  file(READ "${simcar_profile_dir}/${file}.csv" SIMCAR_${var})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${simcar_profile_dir}/${file}.csv")
+endforeach()
+configure_file(src/contact/shipped_profiles.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_profiles.cpp" @ONLY)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
@@ -36,6 +46,7 @@ add_library(simcar
   src/contact/creep.cpp
   src/contact/geometry.cpp
   src/contact/law.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_profiles.cpp"
   src/track/geometry.cpp
   src/track/measured.cpp
   src/track/random.cpp

@@ -270,6 +270,19 @@ Profile load_profile(const std::string& path, ProfileKind kind, const SmoothingO
   return read_profile(in, path, kind, smoothing, limits);
 }
 
+Profile shipped_profile(ShippedProfile p, const SmoothingOptions& smoothing) {
+  const char* name = "";
+  ProfileKind kind = ProfileKind::wheel;
+  switch (p) {
+    case ShippedProfile::wheel_aar1b_new: name = "wheel-aar1b-new.csv"; break;
+    case ShippedProfile::wheel_aar1b_worn: name = "wheel-aar1b-worn.csv"; break;
+    case ShippedProfile::rail_132re: name = "rail-132re.csv", kind = ProfileKind::rail; break;
+    case ShippedProfile::rail_136re: name = "rail-136re.csv", kind = ProfileKind::rail; break;
+  }
+  std::istringstream in(shipped_profile_text(p));
+  return read_profile(in, std::string("examples/profiles/") + name + " (built in)", kind, smoothing);
+}
+
 Profile make_profile(const std::string& source, ProfileKind kind, const std::vector<double>& y,
                      const std::vector<double>& z, const SmoothingOptions& smoothing, const ProfileLimits& limits) {
   check_points(source, kind, y, z, {}, limits);

@@ -24,7 +24,8 @@ void extract_rows(const Matrix& dense, std::array<SparseRow, N>& rows) {
 }
 }  // namespace
 
-Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double speed_in_s, double semi_clearance_in) {
+Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double speed_in_s, double semi_clearance_in,
+                 std::optional<contact::ProfileLaw> profile_law) {
   require_in_range("speed_in_s", speed_in_s, 1.0, 3000.0, "in/s");
   require_in_range("semi_clearance_in", semi_clearance_in, 0.0, 5.0, "in");
   Model m;
@@ -34,6 +35,20 @@ Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double spee
   validate(wp);
   m.derived = derive(vp);
   m.law = wheelrail::make_law(vp, wp, m.derived);
+  if (profile_law) {
+    if (wp.rail_restraint_slope_in_per_kip > 0.0)
+      throw InputError("wheel_rail.rail_restraint_slope_in_per_kip",
+                       "value " + detail::format_number(wp.rail_restraint_slope_in_per_kip) +
+                           " in/kip: rails that yield belong to the approximate law; with wheel_rail.law = profile "
+                           "it must be 0 (the profile law's flanged rail has its own lateral stiffness, "
+                           "wheel_rail.flange_lead_stiffness)");
+    if (!(std::fabs(profile_law->params.nominal_semi_clearance_in - semi_clearance_in) <= 1e-12))
+      throw InputError("profile_law.nominal_semi_clearance_in",
+                       "value " + detail::format_number(profile_law->params.nominal_semi_clearance_in) +
+                           " in differs from the model's semi-clearance " + detail::format_number(semi_clearance_in) +
+                           " in at the track's nominal gauge");
+    m.profile_law = std::move(profile_law);
+  }
   m.elements = suspension::make_elements(vp, m.derived);
   m.speed = speed_in_s;
   m.nominal_semi_clearance = semi_clearance_in;
@@ -197,7 +212,7 @@ void evaluate(const Model& m, const State& x, const InputVector& u, Data& d) {
     d.load_right[t] = m.derived.static_wheel_load + 0.5 * (sum - diff);
   }
 
-  // §3.3 wheel/rail forces of each axle
+  // §3.3 (or the profile law, contact/law.hpp) wheel/rail forces of each axle
   for (int i = 0; i < 4; ++i) {
     const int t = i / 2;
     wheelrail::WheelsetState w;
@@ -209,7 +224,7 @@ void evaluate(const Model& m, const State& x, const InputVector& u, Data& d) {
     w.load_left = d.load_left[t];
     w.load_right = d.load_right[t];
     w.semi_clearance = d.semi_clearance[i];
-    d.wheelset[i] = wheelrail::wheelset_forces(m.law, w);
+    d.wheelset[i] = wheelset_forces(m, w);
     f[axle_lateral_connection(i)] = d.wheelset[i].net_force();
     f[axle_yaw_connection(i)] = d.wheelset[i].yaw_moment;
   }
@@ -283,7 +298,7 @@ void jacobian(const Model& m, const State& x, const InputVector& u, Data& d, Sta
     for (int a = 0; a < 6; ++a) {
       const double keep = *args[a], h = fd_step * std::max(std::fabs(keep), typical[a]);
       *args[a] = keep + h;
-      const wheelrail::WheelsetForces p = wheelrail::wheelset_forces(m.law, w);
+      const wheelrail::WheelsetForces p = wheelset_forces(m, w);
       *args[a] = keep;
       df[a] = (p.net_force() - f0) / h;
       dm[a] = (p.yaw_moment - m0) / h;

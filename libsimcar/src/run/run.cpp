@@ -11,6 +11,9 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "simcar/contact/geometry.hpp"
+#include "simcar/contact/law.hpp"
+#include "simcar/contact/profile.hpp"
 #include "simcar/core/error.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/io/hdf5.hpp"
@@ -25,12 +28,52 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 
+namespace {
+
+// wheel_rail.law = profile: the contact table, built once per run from the two profiles at the
+// track's nominal gauge (docs/contact.md); a profile file that fails names its field
+std::optional<contact::ProfileLaw> profile_law(const Scenario& s, const WheelRailParams& wr, double semi_clearance) {
+  const WheelRailLawScenario& w = s.wheel_rail_law;
+  if (w.law != WheelRailLaw::profile) return std::nullopt;
+  const auto load = [](const std::string& file, const char* field, contact::ProfileKind kind,
+                       contact::ShippedProfile shipped) {
+    if (file.empty()) return contact::shipped_profile(shipped);
+    try {
+      return contact::load_profile(file, kind);
+    } catch (const InputError& e) {
+      throw InputError(field, e.what());
+    }
+  };
+  const contact::Profile wheel = load(w.wheel_profile_file, "wheel_rail.wheel_profile_file",
+                                      contact::ProfileKind::wheel, contact::ShippedProfile::wheel_aar1b_new);
+  const contact::Profile rail = load(w.rail_profile_file, "wheel_rail.rail_profile_file", contact::ProfileKind::rail,
+                                     contact::ShippedProfile::rail_132re);
+  contact::ContactSetup setup;
+  setup.gauge_in = s.track.gauge_min_in;
+  setup.rail_cant = w.rail_cant;
+  setup.wheel_radius_in = s.vehicle.wheel_radius;
+  contact::ProfileLawParams p;
+  p.friction = wr.friction;
+  p.rail_lateral_stiffness = wr.flange_lead_stiffness;
+  p.nominal_semi_clearance_in = semi_clearance;
+  try {
+    return contact::make_profile_law(
+        std::make_shared<const contact::ContactTable>(contact::build_contact_table(wheel, rail, setup)), p);
+  } catch (const InputError& e) {
+    throw InputError("wheel_rail.law", std::string("the profile law of ") + wheel.source() + " on " + rail.source() +
+                                           " at gauge " + detail::format_number(setup.gauge_in) + " in: " + e.what());
+  }
+}
+
+}  // namespace
+
 Prepared::Prepared(const Scenario& s)
     : wheel_rail(resolved_wheel_rail(s)),
       geometry(track_spec(s, s.vehicle)),
       car(track::CarGeometry::of(s.vehicle, wheel_rail, geometry.spec())),
       speed(units::mph_to_in_s(s.speed_mph)),
-      model(model::make_model(modelled_vehicle(s), wheel_rail, speed, car.nominal_semi_clearance)) {}
+      model(model::make_model(modelled_vehicle(s), wheel_rail, speed, car.nominal_semi_clearance,
+                              profile_law(s, wheel_rail, car.nominal_semi_clearance))) {}
 
 std::vector<int> channels_from_names(const std::string& list) {
   std::vector<int> out;

@@ -96,6 +96,7 @@ json to_json(const Scenario& given) {
   visit_fields(s.wheel_rail, [&](const char* name, double& v, const char*, double, double) {
     if (std::string(name) != "cone_angle") wr[name] = v;
   });
+  visit_fields(s.wheel_rail_law, Writer{wr});
   json track = json::object();
   visit_fields(s.track, Writer{track});
   json readings = json::object();
@@ -300,6 +301,7 @@ Scenario from_json(const json& j, const Reader& r) {
     if (std::string(name) != "cone_angle")
       field = r.number(w.at(name), std::string("wheel_rail.") + name, lo, hi, unit);
   });
+  visit_fields(s.wheel_rail_law, FieldReader{r, w, "wheel_rail."});
   visit_fields(s.track, FieldReader{r, j.at("track"), "track."});
   visit_fields(s.readings, FieldReader{r, j.at("readings"), "readings."});
   check_together(s, r);
@@ -351,6 +353,22 @@ json with_geometry_file(json user, const std::string& source) {
   return user;
 }
 
+// "wheel_rail.wheel_profile_file", "wheel_rail.rail_profile_file": resolved relative to the
+// scenario's folder (as track.geometry_file)
+json with_profile_files(json user, const std::string& source) {
+  if (!user.is_object() || !user.contains("wheel_rail") || !user.at("wheel_rail").is_object()) return user;
+  json& w = user.at("wheel_rail");
+  for (const char* k : {"wheel_profile_file", "rail_profile_file"}) {
+    if (!w.contains(k) || !w.at(k).is_string() || w.at(k).get<std::string>().empty()) continue;
+    std::filesystem::path file(w.at(k).get<std::string>());
+    std::error_code ec;
+    if (file.is_relative() && std::filesystem::is_regular_file(source, ec))
+      file = std::filesystem::path(source).parent_path() / file;
+    w[k] = file.string();
+  }
+  return user;
+}
+
 // "track.segments" is a whole layout: the analytic fields it replaces may not be given beside it
 // (other than at their defaults) by the same hand (the file, or the --set list); segments set on
 // the command line replace a file's layout (docs/scenario.md)
@@ -395,7 +413,8 @@ json with_own_labels(json user, const std::string& source) {
 Scenario parse_document(const json& given, const std::string& source, const std::vector<std::string>& sets) {
   const Reader r{source};
   check_segments_alone(given, sets, source);
-  const json user = with_geometry_file(with_vehicle_file(with_own_labels(given, source), source), source);
+  const json user = with_profile_files(
+      with_geometry_file(with_vehicle_file(with_own_labels(given, source), source), source), source);
   json doc = to_json(Scenario{});
   overlay(doc, user, "", r);
   for (const auto& a : sets) apply_set(doc, a, Reader{"--set " + a});
@@ -487,6 +506,7 @@ std::string scenario_schema_text() {
                                    "gauge (0.18)"},
                           s.wheel_rail_profile);
   SchemaWriter{wr}.optional_number(FieldDoc{"cone_angle", "rad", "alpha; null: the profile's"}, s.cone_angle, 0.0, 0.5);
+  visit_fields(s.wheel_rail_law, SchemaWriter{wr});
   json track = json::object();
   visit_fields(s.track, SchemaWriter{track});
   json readings = json::object();

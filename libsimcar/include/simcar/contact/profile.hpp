@@ -96,4 +96,14 @@ Profile make_profile(const std::string& source, ProfileKind kind, const std::vec
                      const std::vector<double>& z, const SmoothingOptions& smoothing = {},
                      const ProfileLimits& limits = {});
 
+/// The profiles shipped in examples/profiles/ (docs/contact.md says how each was made),
+/// compiled into the library from those files: a scenario with wheel_rail.law = "profile"
+/// and no profile file named uses the AAR-1B new wheel on 132RE rail.
+enum class ShippedProfile { wheel_aar1b_new, wheel_aar1b_worn, rail_132re, rail_136re };
+/// The file's text, as shipped.
+const char* shipped_profile_text(ShippedProfile p);
+/// The profile, read, checked and smoothed as its file would be; its source() names the file
+/// ("examples/profiles/wheel-aar1b-new.csv (built in)").
+Profile shipped_profile(ShippedProfile p, const SmoothingOptions& smoothing = {});
+
 }  // namespace simcar::contact

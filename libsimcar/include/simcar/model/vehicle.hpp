@@ -17,8 +17,11 @@
 /// separate, as in Pinocchio and MuJoCo. Evaluating allocates nothing.
 
 #include <array>
+#include <optional>
 
 #include <Eigen/Core>
+
+#include "simcar/contact/law.hpp"
 
 #include "simcar/model/state.hpp"
 #include "simcar/params/vehicle.hpp"
@@ -71,7 +74,13 @@ struct Model {
   VehicleParams vehicle;
   WheelRailParams wheel_rail;
   DerivedVehicle derived{};
+  /// The approximate law's constants (§3.3). Always built: with the profile law too they give
+  /// the linear model (linear.hpp), which the integrators and the steady solver use only to
+  /// scale residuals and for the reduced-lagged scheme's F22.
   wheelrail::Law law{};
+  /// The profile-based law (contact/law.hpp, WheelRailLaw::profile) when set; unset: the
+  /// approximate law. Read through model::wheelset_forces below, the one seam.
+  std::optional<contact::ProfileLaw> profile_law;
   suspension::Elements elements{};
   double speed = 0;                   ///< v, in/s
   double nominal_semi_clearance = 0;  ///< CR at the track's nominal gauge, in
@@ -93,8 +102,18 @@ struct Model {
 };
 
 /// Builds the model for a car at speed `speed_in_s` (> 0) on a track whose nominal gauge
-/// gives the semi-clearance `semi_clearance_in`. Validates the parameters.
-Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double speed_in_s, double semi_clearance_in);
+/// gives the semi-clearance `semi_clearance_in`. Validates the parameters. With `profile_law`
+/// the wheel/rail forces come from it (its nominal_semi_clearance_in must be
+/// `semi_clearance_in`, and the rails must be rigid: rails that yield,
+/// wheel_rail.rail_restraint_slope_in_per_kip > 0, are the approximate law's; InputError).
+Model make_model(const VehicleParams& vp, const WheelRailParams& wp, double speed_in_s, double semi_clearance_in,
+                 std::optional<contact::ProfileLaw> profile_law = std::nullopt);
+
+/// The wheel/rail forces of one wheelset under the model's law: the approximate law of §3.3
+/// or the profile law. The one place the model calls a wheel/rail law (evaluate, jacobian).
+inline wheelrail::WheelsetForces wheelset_forces(const Model& m, const wheelrail::WheelsetState& w) {
+  return m.profile_law ? contact::wheelset_forces(*m.profile_law, w) : wheelrail::wheelset_forces(m.law, w);
+}
 
 /// Everything one evaluation computes (a workspace; reuse it between calls).
 struct Data {

@@ -4,12 +4,23 @@
 /// and the named profile variants of §3.4 / docs/components.md.
 
 #include <cmath>
+#include <array>
 #include <string>
 
+#include "simcar/core/choices.hpp"
 #include "simcar/core/error.hpp"
 #include "simcar/core/units.hpp"
 
 namespace simcar {
+
+/// Which wheel/rail law the vehicle's dynamics use (scenario `wheel_rail.law`): the report's
+/// approximate law of §3.3 (wheelrail/approximate.hpp; the default, reproducing the report), or
+/// the profile-based law the report recommends in §6.2 (contact/law.hpp: contact-geometry
+/// tables of two profile files and Kalker's creep law; docs/contact.md).
+enum class WheelRailLaw { approximate, profile };
+constexpr std::array<Choice<WheelRailLaw>, 2> choices(WheelRailLaw) {
+  return {{{WheelRailLaw::approximate, "approximate"}, {WheelRailLaw::profile, "profile"}}};
+}
 
 struct WheelRailParams {
   double cone_angle = 0.05;                        ///< alpha, rad: tread cone semi-angle (effective conicity)

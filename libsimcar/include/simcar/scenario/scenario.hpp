@@ -80,6 +80,22 @@ struct Readings {
   BodyRollInertia body_roll_inertia = BodyRollInertia::cg;
 };
 
+/// The wheel/rail law of a scenario (`wheel_rail.law` and what the profile law needs), in the
+/// wheel_rail group beside WheelRailParams' numbers. With law = profile the contact table is
+/// built once per run (run/run.hpp, Prepared) from the two profiles at the track's nominal gauge
+/// (track.gauge_min_in) and this rail cant; WheelRailParams' mu is the profile law's friction and
+/// its flange_lead_stiffness the flanged rail's lateral stiffness (docs/contact.md).
+struct WheelRailLawScenario {
+  WheelRailLaw law = WheelRailLaw::approximate;
+  /// A wheel profile CSV (contact/profile.hpp), relative to the scenario file; empty: the
+  /// shipped AAR-1B new wheel, compiled in (examples/profiles/wheel-aar1b-new.csv).
+  std::string wheel_profile_file;
+  /// A rail profile CSV; empty: the shipped 132RE rail (examples/profiles/rail-132re.csv), the
+  /// report's new 132 lb/yd rail, on which the shipped wheel touches at the report's CR.
+  std::string rail_profile_file;
+  double rail_cant = 1.0 / 40.0;  ///< tangent of the rails' inward cant (1:40; 0 upright)
+};
+
 struct Scenario {
   std::string name = "sample";
   std::string description =
@@ -94,6 +110,7 @@ struct Scenario {
     return w;
   }();
   std::optional<double> cone_angle;  ///< overrides the profile's alpha when set
+  WheelRailLawScenario wheel_rail_law;  ///< wheel_rail.law, the profile files, the rail cant
   TrackScenario track;
   Readings readings;
   integrate::Integrator integrator = integrate::Integrator::reduced_newton;
@@ -123,6 +140,17 @@ struct FieldDoc {
 /// choices()), v.segments(doc, field) and v.random(doc, field). gauge_max_in's lower bound is
 /// gauge_min_in (the reader sees the value read so far; the schema gives lo_any and says so
 /// in words).
+template <class V>
+void visit_fields(WheelRailLawScenario& w, V&& v) {
+  v.choice(FieldDoc{"law", "", "approximate: the report's law of §3.3 (the default); profile: contact-geometry tables of the wheel and rail profiles and Kalker's creep law, §6.2 (docs/contact.md)"},
+           w.law);
+  v.text(FieldDoc{"wheel_profile_file", "", "law = profile: a wheel profile CSV (y_in,z_in), relative to the scenario; empty: the shipped AAR-1B new wheel (examples/profiles/wheel-aar1b-new.csv, built in)"},
+         w.wheel_profile_file);
+  v.text(FieldDoc{"rail_profile_file", "", "law = profile: a rail profile CSV (y_in,z_in), relative to the scenario; empty: the shipped 132RE rail (examples/profiles/rail-132re.csv, built in: the report's 132 lb rail)"},
+         w.rail_profile_file);
+  v.number(FieldDoc{"rail_cant", "", "law = profile: tangent of the rails' inward cant (0.025 = 1:40; 0 upright)"}, w.rail_cant, 0.0, 0.2);
+}
+
 template <class V>
 void visit_fields(TrackScenario& t, V&& v) {
   v.number(FieldDoc{"curve_deg", "deg", "degree of curve D (per 100 ft chord); 0 = tangent"}, t.curve_deg, track::kCurveDegRange.lo, track::kCurveDegRange.hi);
