@@ -54,6 +54,24 @@ TEST_CASE("wheel_rail.law: approximate by default, profile builds the contact ta
                     Catch::Matchers::Contains("wheel_rail.law") && Catch::Matchers::Contains("approximate, profile"));
 }
 
+TEST_CASE("profile law: the table reaches as far past the flange contact at a wide gauge", "[profile_law]") {
+  // the flange touches about half the extra gauge further out; the rows must still cover the
+  // climb up the flange (to where the wheel leaves the rail), as at the standard gauge
+  const Prepared a(with_law({"track.perturbed_rail_lengths=0", "track.gauge_max_in=56.5"}));
+  const Prepared b(with_law({"track.perturbed_rail_lengths=0", "track.gauge_min_in=58", "track.gauge_max_in=58"}));
+  const contact::ContactTable& ta = *a.model.profile_law->table;
+  const contact::ContactTable& tb = *b.model.profile_law->table;
+  // 1.5 in more gauge: the flange touches up to half of it (0.75 in) further out, a little less
+  // because the wheelset rolls on its coned treads as it shifts (the flange drops toward the
+  // rail's gauge corner)
+  CHECK(tb.flange_contact_y() > ta.flange_contact_y() + 0.7);
+  CHECK(tb.flange_contact_y() < ta.flange_contact_y() + 0.75);
+  const double beyond_a = ta.rows().back().axle_y - ta.flange_contact_y();
+  const double beyond_b = tb.rows().back().axle_y - tb.flange_contact_y();
+  CHECK(beyond_a > 0.2);
+  CHECK(beyond_b == Approx(beyond_a).margin(0.02));
+}
+
 TEST_CASE("profile law in the vehicle: on tangent track the centred car is in equilibrium", "[profile_law]") {
   const Prepared p(with_law({"track.curve_deg=0", "track.gauge_max_in=56.5"}));
   model::Data d;

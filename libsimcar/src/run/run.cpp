@@ -52,6 +52,10 @@ std::optional<contact::ProfileLaw> profile_law(const Scenario& s, const WheelRai
   setup.gauge_in = s.track.gauge_min_in;
   setup.rail_cant = w.rail_cant;
   setup.wheel_radius_in = s.vehicle.wheel_radius;
+  // the table's reach grows with the gauge: the flange touches about half the extra gauge
+  // further out (0.33 in at 56.5 in, 1.05 in at 58 in for the shipped pair), and the climb needs
+  // the rows beyond it
+  setup.y_max_in = std::min(3.0, 1.0 + 0.5 * std::max(0.0, setup.gauge_in - 56.5));
   contact::ProfileLawParams p;
   p.friction = wr.friction;
   p.rail_lateral_stiffness = wr.flange_lead_stiffness;
