@@ -307,7 +307,10 @@ TEST_CASE("long runs: rows every so many feet, a choice of channels, the project
   }
   // 4 rail lengths plus the car's length: 202.3 ft, a row every 10 ft from 0
   CHECK(rows == 21);
-  CHECK(simcar::projected_output_bytes(s, opt) == Approx(202.3 / 10.0 * 4 * 11.0).epsilon(0.01));
+  // 4 columns of 6 digits and 3 more characters (sign, point, comma) each
+  CHECK(simcar::projected_output_bytes(s, opt) == Approx(202.3 / 10.0 * 4 * 9.0).epsilon(0.01));
+  opt.precision = 17;
+  CHECK(simcar::projected_output_bytes(s, opt) == Approx(202.3 / 10.0 * 4 * 20.0).epsilon(0.01));
   CHECK(simcar::channels_from_names("all").empty());
   CHECK_THROWS_WITH(simcar::channels_from_names("body_roll_deg,nope"), Catch::Contains("'nope' is not a channel name"));
 }

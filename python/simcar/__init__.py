@@ -60,7 +60,8 @@ class Result:
     measures: dict measure name -> {value, unit, threshold, crossed, direction, at_ft, at_s, ...}
     criteria: dict criterion name -> {value, unit, direction, threshold, tripped, ...}
     derailed: None, or {at_ft, at_s, axle, wheel, overlap_in}
-    stats:    integrator statistics and the run's track (steps, evaluations, simulated_time_s, ...)
+    stats:    integrator statistics and the run's track (steps, evaluations, simulated_time_s, ...),
+              the simcar version and when the run was made (written_utc, ISO 8601 UTC)
     summary:  everything above but the channels, as summary.json holds it
     scenario: the scenario as run
     """
@@ -76,7 +77,8 @@ class Result:
         self.stats = {
             k: summary[k]
             for k in ("integrator", "dt_s", "simulated_time_s", "wall_time_s", "steps", "evaluations", "jacobians",
-                      "fallback_steps", "track_length_ft", "superelevation_in", "steady_state")
+                      "fallback_steps", "track_length_ft", "superelevation_in", "steady_state", "simcar_version",
+                      "written_utc")
         }
 
     def __repr__(self):
@@ -84,7 +86,8 @@ class Result:
                                                          "derailed" if self.derailed else "not derailed")
 
 
-def run(scenario, output_interval_s=0.01, channels=None, out_dir=None, output_interval_ft=None, format="csv"):
+def run(scenario, output_interval_s=0.01, channels=None, out_dir=None, output_interval_ft=None, format="csv",
+        precision=6):
     """Runs a scenario (as `simcar run`; the GIL is released while it runs) and returns a Result.
 
     output_interval_s: the spacing of the channel samples in time (None: every integration
@@ -92,12 +95,14 @@ def run(scenario, output_interval_s=0.01, channels=None, out_dir=None, output_in
     channels: channel names (see channel_table()); None: every channel.
     out_dir: also write timeseries.csv (same interval and channels) and summary.json there.
     format: "csv", or "hdf5" to write timeseries.h5 instead of timeseries.csv (when has_hdf5).
+    precision: significant digits of each number in timeseries.csv (1-17; 17 round-trips a
+        double). The arrays of the Result and timeseries.h5 keep full precision.
     """
     if isinstance(channels, str):
         channels = [channels]
     summary, arrays = _simcar.run(scenario, output_interval_s, output_interval_ft,
                                   None if channels is None else list(channels),
-                                  "" if out_dir is None else str(out_dir), format)
+                                  "" if out_dir is None else str(out_dir), format, int(precision))
     return Result(_json.loads(summary), arrays, scenario)
 
 

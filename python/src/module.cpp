@@ -58,7 +58,7 @@ py::array_t<double> to_array(const std::vector<double>& v) {
 // run(scenario, ...) -> (summary.json's text, {name: array}); the GIL is released while it runs
 py::tuple run(const simcar::Scenario& scenario, std::optional<double> output_interval_s,
               std::optional<double> output_interval_ft, std::optional<std::vector<std::string>> channels,
-              const std::string& out_dir, const std::string& format) {
+              const std::string& out_dir, const std::string& format, int precision) {
   Collector col;
   const auto& table = simcar::output::channel_table();
   if (channels) {
@@ -71,6 +71,7 @@ py::tuple run(const simcar::Scenario& scenario, std::optional<double> output_int
   col.columns.resize(col.channels.size());
   simcar::RunOptions opt;
   opt.out_dir = out_dir;
+  opt.precision = precision;  // timeseries.csv's digits (checked by run_scenario); the arrays keep every bit
   if (format != "csv" && format != "hdf5")
     throw simcar::InputError("format", "'" + format.substr(0, 40) + "' is not a format (csv or hdf5)");
   opt.format = format == "hdf5" ? simcar::OutputFormat::hdf5 : simcar::OutputFormat::csv;
@@ -139,7 +140,7 @@ PYBIND11_MODULE(_simcar, m) {
   m.def("parse_scenario", &simcar::parse_scenario, py::arg("json_text"), py::arg("source"), py::arg("sets"),
         "A scenario from JSON text (source names it in errors), then sets");
   m.def("run", &run, py::arg("scenario"), py::arg("output_interval_s"), py::arg("output_interval_ft"),
-        py::arg("channels"), py::arg("out_dir"), py::arg("format"));
+        py::arg("channels"), py::arg("out_dir"), py::arg("format"), py::arg("precision"));
   m.def("run_study", &run_study, py::arg("study_path"), py::arg("out_dir"), py::arg("jobs"));
   m.def("channel_table", [] {
     std::vector<py::tuple> out;

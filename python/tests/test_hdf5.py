@@ -1,6 +1,6 @@
 """timeseries.h5 (RunOptions::format hdf5, io/hdf5.hpp) read with h5py: a dataset per column,
 named as the column, float64, with `unit` and `description` attributes, and the same numbers as
-timeseries.csv of the same run."""
+timeseries.csv of the same run (at full precision; the CSV at its 6 significant digits)."""
 import csv
 import os
 import subprocess
@@ -47,7 +47,8 @@ def test_hdf5_holds_the_rows_of_timeseries_csv(tmp_path):
             assert text(ds.attrs["description"]), name
             if table[name][1] is not None:
                 assert text(ds.attrs["description"]) == table[name][1]
-            assert np.array_equal(ds[()], columns[name]), name  # exactly: CSV numbers round-trip
+            # timeseries.h5 keeps every bit; timeseries.csv the same numbers at its 6 digits
+            assert np.array_equal(np.array([float("%.6g" % x) for x in ds[()]]), columns[name]), name
             assert np.array_equal(ds[()], rh.channels[name]), name
     assert rh.peaks == rc.peaks
 

@@ -27,6 +27,12 @@ MEASURES = [
 ]
 
 
+def at_digits(a, digits):
+    """The numbers as timeseries.csv writes them with `digits` significant digits (printf's %.*g),
+    read back."""
+    return np.array([float("%.*g" % (digits, x)) for x in a])
+
+
 def test_version_and_channel_table():
     assert re.fullmatch(r"\d+\.\d+\.\d+", simcar.version())
     table = simcar.channel_table()
@@ -117,15 +123,30 @@ def test_output_interval_channels_and_files(tmp_path):
     assert t[0] == 0.0 and np.all(t >= 0.05 * k - 1e-9) and np.all(t < 0.05 * k + 0.0005 + 1e-9)
     # sampled: never beyond the peak over every step
     assert r.channels[names[0]].max() <= r.peaks[names[0]]["max"]
-    # timeseries.csv holds the same samples, number for number; summary.json the same summary
+    # timeseries.csv holds the same samples, number for number at its 6 significant digits (as
+    # printf's %.6g); summary.json the same summary
     with open(tmp_path / "timeseries.csv") as f:
         rows = list(csv.reader(f))
     assert rows[0] == ["time_s", "distance_ft"] + names
     assert len(rows) - 1 == len(t)
     for j, col in enumerate(rows[0]):
-        assert np.array_equal(np.array([float(row[j]) for row in rows[1:]]), r.channels[col]), col
+        written = [row[j] for row in rows[1:]]
+        assert all(len(v.lstrip("-").replace(".", "").split("e")[0].lstrip("0")) <= 6 for v in written), col
+        assert np.array_equal(np.array([float(v) for v in written]), at_digits(r.channels[col], 6)), col
     with open(tmp_path / "summary.json") as f:
-        assert json.load(f)["peaks"] == r.peaks
+        written = json.load(f)
+    assert written["peaks"] == r.peaks
+    assert written["simcar_version"] == simcar.version() == r.stats["simcar_version"]
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", written["written_utc"])
+    # 17 digits: the numbers read back to the very doubles of the arrays
+    r17 = simcar.run(s, output_interval_s=0.05, channels=names, out_dir=tmp_path / "p17", precision=17)
+    with open(tmp_path / "p17" / "timeseries.csv") as f:
+        rows = list(csv.reader(f))
+    for j, col in enumerate(rows[0]):
+        assert np.array_equal(np.array([float(row[j]) for row in rows[1:]]), r17.channels[col]), col
+    for bad in (0, 18):
+        with pytest.raises(ValueError, match="precision"):
+            simcar.run(s, precision=bad)
     # in feet of track instead
     rf = simcar.run(s, output_interval_ft=5.0, channels="axle1_lateral_in")
     d = rf.channels["distance_ft"]

@@ -11,14 +11,23 @@ namespace simcar {
 
 namespace {
 
-// appends v in the shortest form that reads back to the same double
-void append_number(std::string& line, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+// appends v with `digits` significant digits, as printf's %.*g (trailing zeros dropped, an
+// exponent below 1e-4 or from 10^digits); 17 digits read back to the same double
+void append_number(std::string& line, double v, int digits) {
+  char buf[40];  // "-1.2345678901234567e-308" is 24
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
   line.append(buf, r.ptr);
 }
 
 }  // namespace
+
+void check_recorder_options(const RecorderOptions& options) {
+  if (!(options.output_interval_s > 0.0) || !(options.output_interval_ft >= 0.0))
+    throw InputError("output_interval", "the row interval must be > 0 s (or >= 0 ft)");
+  if (options.precision < 1 || options.precision > 17)
+    throw InputError("precision", "value " + std::to_string(options.precision) +
+                                      " is not a number of significant digits 1-17 (17 round-trips a double)");
+}
 
 std::string timeseries_header(const std::vector<int>& channels) {
   const auto& table = output::channel_table();
@@ -37,8 +46,7 @@ std::string timeseries_header(const std::vector<int>& channels) {
 Recorder::Recorder(const model::Model& m, const WheelRailParams& wheel_rail, const RecorderOptions& options,
                    io::AtomicFile* csv, ChannelObserver also, RowSink rows)
     : m_(m), options_(options), csv_(csv), also_(std::move(also)), rows_(std::move(rows)) {
-  if (!(options.output_interval_s > 0.0) || !(options.output_interval_ft >= 0.0))
-    throw InputError("output_interval", "the row interval must be > 0 s (or >= 0 ft)");
+  check_recorder_options(options);
   // today's criteria (output/criteria.hpp), with the run's flange angle and friction in Nadal's limit
   output::CriteriaSettings settings;
   output::set_wheel_rail(settings, wheel_rail.flange_angle_deg, wheel_rail.friction);
@@ -87,17 +95,17 @@ void Recorder::observe(const integrate::Sample& s) {
 
 void Recorder::write_row(const integrate::Sample& s, double at_ft) {
   row_.clear();
-  append_number(row_, s.time);
+  append_number(row_, s.time, options_.precision);
   row_ += ',';
-  append_number(row_, at_ft);
+  append_number(row_, at_ft, options_.precision);
   if (options_.channels.empty())
     for (double x : channels_) {
       row_ += ',';
-      append_number(row_, x);
+      append_number(row_, x, options_.precision);
     }
   for (int k : options_.channels) {
     row_ += ',';
-    append_number(row_, channels_[static_cast<std::size_t>(k)]);
+    append_number(row_, channels_[static_cast<std::size_t>(k)], options_.precision);
   }
   row_ += '\n';
   csv_->stream() << row_;

@@ -24,7 +24,6 @@ namespace simcar {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-
 Prepared::Prepared(const Scenario& s)
     : wheel_rail(resolved_wheel_rail(s)),
       geometry(track_spec(s, s.vehicle)),
@@ -49,7 +48,9 @@ double projected_output_bytes(const Scenario& s, const RunOptions& options) {
   const double rows = options.output_interval_ft > 0.0 ? units::in_to_ft(length_in) / options.output_interval_ft
                                                        : length_in / p.speed / options.output_interval_s;
   const double columns = 2.0 + (options.channels.empty() ? output::kChannels : options.channels.size());
-  return rows * columns * 11.0;
+  // a number and its comma: the digits, then a sign, a point or an exponent on the average
+  // (measured: 9.0 bytes at 6 digits over a mile at 10 mph, 18.5 at the shortest round trip)
+  return rows * columns * (options.precision + 3.0);
 }
 
 VehicleParams modelled_vehicle(const Scenario& s) {
@@ -134,6 +135,9 @@ void write_run_files(const RunOptions& options, io::AtomicFile* csv, io::Hdf5Tab
 
 RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  const RecorderOptions recording{options.output_interval_s, options.output_interval_ft, options.channels,
+                                  options.precision};
+  check_recorder_options(recording);  // before anything is built or written
   RunResult result;
   result.scenario = s;
   const Prepared prepared(s);
@@ -142,18 +146,16 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : s.vehicle.axle_spread();
   const double end = prepared.geometry.length() + run_out;
   if (!(options.start_in >= 0.0 && options.start_in < end))
-    throw InputError("start_in", "value " + detail::format_number(options.start_in) +
-                                     " in must lie on the track, before its end");
+    throw InputError("start_in",
+                     "value " + detail::format_number(options.start_in) + " in must lie on the track, before its end");
   const integrate::SteadyState steady = start_state(prepared, options);
   result.steady_iterations = steady.iterations;
   result.steady_residual = steady.residual;
 
   const std::unique_ptr<io::AtomicFile> csv = open_timeseries(options);
   const std::unique_ptr<io::Hdf5Table> h5 = open_hdf5(options);
-  Recorder recorder(prepared.model, prepared.wheel_rail,
-                    {options.output_interval_s, options.output_interval_ft, options.channels}, csv.get(),
-                    options.observer, h5 ? RowSink([&h5](const std::vector<double>& row) { h5->append(row.data()); })
-                                         : RowSink());
+  Recorder recorder(prepared.model, prepared.wheel_rail, recording, csv.get(), options.observer,
+                    h5 ? RowSink([&h5](const std::vector<double>& row) { h5->append(row.data()); }) : RowSink());
   result.stats = integrate::simulate(prepared.model, course, integrator_settings(s, prepared, options),
                                      (end - options.start_in) / prepared.speed, steady.x,
                                      [&](const integrate::Sample& smp) { recorder.observe(smp); });
@@ -163,6 +165,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   result.track_length_ft = units::in_to_ft(prepared.geometry.length());
   result.superelevation_in = prepared.geometry.spec().superelevation;
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stamp_summary(result);
   if (!options.out_dir.empty()) write_run_files(options, csv.get(), h5.get(), result);
   return result;
 }

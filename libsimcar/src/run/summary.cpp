@@ -2,6 +2,7 @@
 #include "simcar/run/summary.hpp"
 
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "simcar/core/error.hpp"
 #include "simcar/core/units.hpp"
 #include "simcar/io/json.hpp"
+#include "simcar/version.hpp"
 
 namespace simcar {
 
@@ -18,9 +20,7 @@ namespace {
 
 // a value that may not be finite (a criterion never evaluated): null in the file
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double number_or_nan(const json& j) {
-  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
-}
+double number_or_nan(const json& j) { return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>(); }
 
 json where_json(const output::Where& w) {
   json e = {{"at_ft", w.at_ft}, {"at_s", w.at_s}, {"axle", w.axle}};
@@ -38,8 +38,21 @@ output::Where where_from(const json& e) {
 
 }  // namespace
 
+void stamp_summary(RunSummary& s) {
+  s.simcar_version = version_string();
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char buf[32];
+  s.written_utc = std::string(buf, std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &utc));
+}
+
 std::string summary_json_text(const RunSummary& s) {
   json summary;
+  // which simcar made it and when: the only fields (with wall_time_s) that differ between two
+  // runs of one scenario by one build; comparisons of summaries mask them
+  summary["simcar_version"] = s.simcar_version;
+  summary["written_utc"] = s.written_utc;
   summary["scenario"] = json::parse(to_json_string(s.scenario));
   summary["integrator"] = name_of(s.scenario.integrator);
   summary["dt_s"] = s.scenario.dt_s;
@@ -93,9 +106,11 @@ std::string summary_json_text(const RunSummary& s) {
   const auto& table = output::channel_table();
   for (int k = 0; k < output::kChannels; ++k) {
     const ChannelPeak& p = s.peaks[static_cast<std::size_t>(k)];
-    jp[table[static_cast<std::size_t>(k)].name] = {
-        {"max", p.max}, {"max_at_ft", p.max_at_ft}, {"min", p.min}, {"min_at_ft", p.min_at_ft},
-        {"unit", table[static_cast<std::size_t>(k)].unit}};
+    jp[table[static_cast<std::size_t>(k)].name] = {{"max", p.max},
+                                                   {"max_at_ft", p.max_at_ft},
+                                                   {"min", p.min},
+                                                   {"min_at_ft", p.min_at_ft},
+                                                   {"unit", table[static_cast<std::size_t>(k)].unit}};
   }
   summary["peaks"] = jp;
   return summary.dump(2);
@@ -105,6 +120,8 @@ RunSummary summary_from_json_text(const std::string& text, const std::string& so
   const json j = io::parse_json_strict(text, source);
   RunSummary s;
   s.scenario = scenario_from_run_json(j.at("scenario").dump(), source + ": scenario");
+  s.simcar_version = j.value("simcar_version", "");  // "" in older summaries
+  s.written_utc = j.value("written_utc", "");
   s.stats.simulated_time = j.at("simulated_time_s");
   s.wall_time_s = j.at("wall_time_s");
   s.stats.steps = j.at("steps");
@@ -117,8 +134,12 @@ RunSummary summary_from_json_text(const std::string& text, const std::string& so
   s.steady_residual = j.at("steady_state").at("residual");
   const json& d = j.at("derailed");
   if (!d.is_null())
-    s.stats.derailment = {true,           d.at("at_s"), units::ft_to_in(d.at("at_ft").get<double>()), d.at("axle"),
-                          d.at("wheel") == "left", d.at("overlap_in")};
+    s.stats.derailment = {true,
+                          d.at("at_s"),
+                          units::ft_to_in(d.at("at_ft").get<double>()),
+                          d.at("axle"),
+                          d.at("wheel") == "left",
+                          d.at("overlap_in")};
   for (auto& m : s.measures) {
     const json& e = j.at("measures").at(m.name);
     m.peak = e.at("value");

@@ -26,12 +26,18 @@ struct RecorderOptions {
   double output_interval_s = 0.01;  ///< row spacing in time ...
   double output_interval_ft = 0.0;  ///< ... or, when > 0, in feet of track
   std::vector<int> channels;        ///< the channels of a row, by table index; empty: all
+  int precision = 6;                ///< significant digits of each number in a row (1-17)
 };
+
+/// Throws InputError for a bad interval (field `output_interval`) or precision (field
+/// `precision`, 1-17); run_scenario calls it before anything is built or written.
+void check_recorder_options(const RecorderOptions& options);
 
 class Recorder {
  public:
-  /// `csv`: where rows go (nullptr: no rows); `rows`, when set, also sees every row. Throws
-  /// InputError for a bad interval or channel.
+  /// `csv`: where rows go (nullptr: no rows), each number with options.precision significant
+  /// digits; `rows`, when set, also sees every row at full precision. Throws InputError for a
+  /// bad interval, precision or channel.
   Recorder(const model::Model& m, const WheelRailParams& wheel_rail, const RecorderOptions& options,
            io::AtomicFile* csv, ChannelObserver also = {}, RowSink rows = {});
   void observe(const integrate::Sample& s);

@@ -31,7 +31,9 @@ struct ChannelPeak {
 };
 
 struct RunSummary {
-  Scenario scenario;  ///< the scenario as run (every field)
+  Scenario scenario;           ///< the scenario as run (every field)
+  std::string simcar_version;  ///< of the library that ran it (version_string()); "" in older files
+  std::string written_utc;     ///< when it was made, ISO 8601 UTC ("2026-12-17T11:02:03Z"); "" in older files
   integrate::RunStats stats;
   double wall_time_s = 0;
   double track_length_ft = 0;
@@ -45,6 +47,10 @@ struct RunSummary {
   const ChannelPeak& peak(output::Channel c) const { return peaks[output::ix(c)]; }
   const output::Measure& measure(output::MeasureId id) const { return measures[static_cast<std::size_t>(id)]; }
 };
+
+/// Marks `s` as made now by this library: simcar_version and written_utc (run_scenario calls it
+/// when a run ends, before summary.json is written).
+void stamp_summary(RunSummary& s);
 
 /// summary.json's text (2-space indented JSON).
 std::string summary_json_text(const RunSummary& s);
