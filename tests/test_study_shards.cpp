@@ -1,13 +1,17 @@
-// Tests of a study's parts (sharding), merge, inputs hashes for --resume and the output
-// folder's lock (run/study.hpp; docs/study.md).
+// Tests of a study's parts (sharding), merge, inputs hashes for --resume, the output folder's
+// lock and the columns of results.csv (run/study.hpp; docs/study.md).
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "simcar/core/error.hpp"
 #include "simcar/run/study.hpp"
@@ -21,6 +25,22 @@ std::string read(const fs::path& p) {
   std::stringstream b;
   b << in.rdbuf();
   return b.str();
+}
+// a line of results.csv (no quoted fields but the last, an error message)
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string f;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      out.push_back(std::move(f)), f.clear();
+    else
+      f += c;
+  }
+  out.push_back(f);
+  return out;
 }
 std::string host() {
   char name[256] = {0};
@@ -170,4 +190,78 @@ TEST_CASE("the output folder lock: a live holder refuses, a dead one is taken ov
     CHECK(fs::exists(out / ".simcar.lock"));
   }
   CHECK(!fs::exists(out / ".simcar.lock"));
+}
+
+TEST_CASE("results.csv carries each run's scenario parameters and every measure's unit", "[study]") {
+  const fs::path base = fs::temp_directory_path() / "simcar_test_results_columns";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  std::ofstream(base / "s.json")
+      << R"({"run_out_ft": 10, "track": {"lead_in_rail_lengths": 1, "perturbed_rail_lengths": 1}})";
+  std::ofstream(base / "study.json") << R"({"name": "columns",
+    "runs": [{"id": "missing", "scenario": "nowhere.json"}],
+    "grids": [{"id": "g", "scenario": "s.json", "vary": {"track.curve_deg": [8], "wheel_rail.mu": [0.375]}}]})";
+  const Study st = load_study((base / "study.json").string());
+  StudyOptions o;
+  o.jobs = 1;
+  CHECK(run_study(st, base.string(), (base / "out").string(), o).failed == 1);  // the missing scenario
+  std::ifstream in(base / "out" / "results.csv");
+  std::string header, line;
+  std::getline(in, header);
+  const std::vector<std::string> names = split(header);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    REQUIRE(it != names.end());
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  // the parameters, after the varied fields, each name carrying its unit
+  CHECK(header.rfind("id,status,track.curve_deg,wheel_rail.mu,curve_deg,curve_direction,speed_mph,balance_speed_mph,"
+                     "superelevation_in,gauge_min_in,gauge_max_in,alignment_cusp_in,crosslevel_cusp_in,",
+                     0) == 0);
+  // every measure's value column carries its unit, as summary.json's "unit"
+  for (const char* m : {"roll_exceeds_5deg_deg", "wheel_lift_lbf", "rail_climb_in", "wheel_drop_rigid_in",
+                        "wheel_drop_with_rail_deflection_in", "wheel_drop_with_rail_deflection_all_axles_in"})
+    CHECK(header.find(std::string(",") + m + ",") != std::string::npos);
+  CHECK(header.find(",wheel_lift,") == std::string::npos);
+  std::map<std::string, std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    rows[f.at(0)] = f;
+  }
+  REQUIRE(rows.size() == 2);
+  const auto& g = rows.begin()->first == "missing" ? rows.rbegin()->second : rows.begin()->second;
+  REQUIRE(g.size() == names.size());
+  CHECK(g[column("curve_deg")] == "8");
+  CHECK(g[column("curve_direction")] == "right");
+  CHECK(g[column("speed_mph")] == "15");
+  CHECK(g[column("balance_speed_mph")] == "15");
+  // balanced at 15 mph on 8 deg (R = 5729.58 / 8 ft = 8594.4 in): E = 2B v^2 / (g R)
+  // = 58 x 264^2 / (386.09 x 8594.4) = 1.218 in
+  CHECK(std::stod(g[column("superelevation_in")]) == Approx(1.218).epsilon(0.002));
+  CHECK(g[column("gauge_min_in")] == "56.5");
+  CHECK(g[column("gauge_max_in")] == "58");
+  CHECK(g[column("alignment_cusp_in")] == "1.5");
+  CHECK(g[column("crosslevel_cusp_in")] == "0");
+  CHECK(g[column("rail_length_ft")] == "39");
+  CHECK(g[column("joints")] == "staggered");
+  CHECK(g[column("mu")] == "0.375");
+  CHECK(g[column("wheel_rail_profile")] == "new");
+  // App. C.4: V_static = (W_C + 2 truck weights) / 8 of the loaded hopper
+  CHECK(std::stod(g[column("static_wheel_load_lbf")]) == Approx(32868.0).epsilon(0.001));
+  CHECK(std::stod(g[column("wheel_lift_lbf")]) > 0.0);
+  // the scenario that did not load: its parameters and measures are empty, its error last
+  const auto& bad = rows.at("missing");
+  CHECK(bad[column("status")] == "failed");
+  CHECK(bad[column("curve_deg")].empty());
+  CHECK(bad[column("wheel_lift_lbf")].empty());
+  CHECK(bad.back().find("nowhere.json") != std::string::npos);
+  // results.json: the same parameters by the same names
+  const nlohmann::json j = nlohmann::json::parse(read(base / "out" / "results.json"));
+  for (const auto& r : j.at("runs"))
+    if (r.at("id") != "missing") {
+      CHECK(r.at("parameters").at("curve_deg") == 8.0);
+      CHECK(r.at("parameters").at("mu") == 0.375);
+      CHECK(r.at("parameters").at("balance_speed_mph") == 15.0);
+    }
+  fs::remove_all(base);
 }

@@ -324,7 +324,9 @@ json limit_json(const LimitResult& r) {
 
 namespace {
 
-// a finished run's summary.json is still whole and was made by this scenario (for --resume)
+// a finished run's summary.json is still whole and was made by this scenario (for --resume).
+// Its time stamp and version are not compared: the record's inputs hash already holds the
+// simcar version (another version reruns the run), and a time stamp differs by design.
 bool summary_matches(const fs::path& summary, const Scenario& s) try {
   std::error_code ec;
   return fs::exists(summary, ec) && to_json_string(read_summary(summary.string()).scenario) == to_json_string(s);
@@ -606,6 +608,11 @@ struct Plan {
   std::vector<double> costs;                                  ///< runs, limits, sweeps
 };
 
+// a run's definition in its inputs hash, naming the form of its record's row: a record from a
+// build whose rows had other columns (before the scenario parameters and units) is run again
+// on --resume rather than mixed into the table
+constexpr const char* kRunRecord = "run (row: scenario parameters, measure units)";
+
 std::string inputs_hash(const std::string& definition, const Scenario& s) {
   std::string text = std::string("simcar ") + version_string() + "\n" + definition + "\n" + to_json_string(s);
   if (!s.track.geometry_file.empty()) text += "\n" + file_bytes(s.track.geometry_file);
@@ -654,7 +661,7 @@ Plan make_plan(const Study& study, const std::string& study_dir, const std::stri
         p.runs[i].options.out_dir = (fs::path(out_dir) / "runs" / r.id).string();
         p.runs[i].scenario = scenario_of(study_dir, r.scenario_path, r.set);
         p.loaded[i] = true;
-        p.run_hash[i] = inputs_hash("run", p.runs[i].scenario);
+        p.run_hash[i] = inputs_hash(kRunRecord, p.runs[i].scenario);
         p.costs[i] = run_cost(p.runs[i].scenario);
       } else if (i < n + nl) {
         const LimitSearch& l = study.limits[i - n];
@@ -758,8 +765,46 @@ std::vector<std::string> varied_fields(const Study& study) {
   return varied;
 }
 
-// a run's row of results.csv (with its newline) and of results.json
-std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, const std::vector<std::string>& varied) {
+// The scenario's main parameters in results.csv (after the varied fields) and in each run's
+// "parameters" of results.json: what a railway engineer plots the measures against, the same
+// names as the scenario's fields, each carrying its unit (docs/study.md). The vehicle file's
+// name is not kept in the typed scenario: the car is told by its static wheel load.
+struct Parameter {
+  const char* column;
+  json (*value)(const Scenario& s);
+};
+const std::array<Parameter, 16>& parameter_columns() {
+  static const std::array<Parameter, 16> table{{
+      {"curve_deg", [](const Scenario& s) { return json(s.track.curve_deg); }},
+      {"curve_direction", [](const Scenario& s) { return json(name_of(s.track.curve_direction)); }},
+      {"speed_mph", [](const Scenario& s) { return json(s.speed_mph); }},
+      {"balance_speed_mph",
+       [](const Scenario& s) { return s.track.balance_speed_mph ? json(*s.track.balance_speed_mph) : json(nullptr); }},
+      {"superelevation_in",  // as built: from the balance speed, or as given
+       [](const Scenario& s) { return json(track_spec(s, s.vehicle).superelevation); }},
+      {"gauge_min_in", [](const Scenario& s) { return json(s.track.gauge_min_in); }},
+      {"gauge_max_in", [](const Scenario& s) { return json(s.track.gauge_max_in); }},
+      {"alignment_cusp_in",  // §5.3: the outer rail's cusps widen the gauge from its minimum to its maximum
+       [](const Scenario& s) { return json(s.track.gauge_max_in - s.track.gauge_min_in); }},
+      {"crosslevel_cusp_in", [](const Scenario& s) { return json(s.track.crosslevel_cusp_in); }},
+      {"sine_wavelength_ft", [](const Scenario& s) { return json(s.track.sine_wavelength_ft); }},
+      {"sine_double_amplitude_in", [](const Scenario& s) { return json(s.track.sine_double_amplitude_in); }},
+      {"rail_length_ft", [](const Scenario& s) { return json(s.track.rail_length_ft); }},
+      {"joints", [](const Scenario& s) { return json(name_of(s.track.joints)); }},
+      {"mu", [](const Scenario& s) { return json(s.wheel_rail.friction); }},
+      {"wheel_rail_profile", [](const Scenario& s) { return json(name_of(s.wheel_rail_profile)); }},
+      {"static_wheel_load_lbf", [](const Scenario& s) { return json(derive(s.vehicle).static_wheel_load); }},
+  }};
+  return table;
+}
+
+// a measure's column in results.csv: its name and its unit (wheel_lift_lbf)
+std::string measure_column(const output::Measure& m) { return std::string(m.name) + "_" + m.unit; }
+
+// a run's row of results.csv (with its newline) and of results.json; `s` the scenario it ran
+// (nullptr: it did not load, its parameters are left empty)
+std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, const std::vector<std::string>& varied,
+                                     const Scenario* s) {
   const output::MeasureTracker names;
   std::ostringstream csv;
   const std::string status = !b.ok ? "failed" : b.run.stats.derailment.occurred ? "derailed" : "ok";
@@ -769,6 +814,17 @@ std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, co
   for (const auto& k : varied) csv << ',' << csv_field(vals.count(k) ? vals[k] : "");
   json jr = {{"id", r.id}, {"status", status}, {"scenario", r.scenario_path}};
   jr["set"] = set_json(r.set);
+  json params = json::object();
+  for (const Parameter& p : parameter_columns()) {
+    json v = nullptr;
+    if (s) try {
+        v = p.value(*s);
+      } catch (const std::exception&) {  // a track that cannot be built: the run's error says why
+      }
+    csv << ',' << (v.is_null() ? "" : v.is_string() ? csv_field(v.get<std::string>()) : num(v.get<double>()));
+    params[p.column] = v;
+  }
+  if (s) jr["parameters"] = params;
   if (b.ok) {
     csv << ',' << num(b.run.peak_axle1_left_force_lbf);
     json jm = json::object();
@@ -802,8 +858,10 @@ int write_tables(const Study& study, const std::string& out_dir, const std::vect
   std::ostringstream csv;
   csv << "id,status";
   for (const auto& k : varied_fields(study)) csv << ',' << csv_field(k);
+  for (const Parameter& p : parameter_columns()) csv << ',' << p.column;
   csv << ",peak_axle1_left_lateral_force_lbf";
-  for (const auto& m : names.measures()) csv << ',' << m.name << ',' << m.name << "_crossed," << m.name << "_at_ft";
+  for (const auto& m : names.measures())
+    csv << ',' << measure_column(m) << ',' << m.name << "_crossed," << m.name << "_at_ft";
   csv << ",derailed_at_ft,error\n";
   int failed = 0;
   json runs = json::array();
@@ -969,7 +1027,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     if (!p.loaded[i]) {
       BatchResult b;
       b.error = p.load_errors[i];
-      std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied);
+      std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied, nullptr);
       keep([&] { write_record(rec_file, "", false, run_rows[i], run_csv[i]); });
       continue;
     }
@@ -999,7 +1057,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     } catch (const std::exception& e) {
       b.error = e.what();
     }
-    std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied);
+    std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied, &p.runs[i].scenario);
     keep([&] { write_record(rec_file, p.run_hash[i], b.ok, run_rows[i], run_csv[i]); });
     const std::lock_guard<std::mutex> l(guard);
     ++done;
