@@ -3,13 +3,14 @@
 # `test`, also what the tests need (Debian's chromium for the report page test, clang and its
 # libFuzzer runtime for the fuzz run, slurm-wlm and munge for the Slurm job array test, pybind11,
 # Python, pytest, NumPy and matplotlib for the Python package and its example, HDF5 and h5py for
-# the HDF5 output).
+# the HDF5 output, doxygen for the API reference and its test).
 # Idempotent; run as root (as on a fresh Debian 12 machine) or with sudo available.
 set -euo pipefail
 
 packages=(cmake make g++ libeigen3-dev libboost-dev nlohmann-json3-dev catch2 libbenchmark-dev)
 [[ "${1:-}" == "test" ]] && packages+=(chromium clang libclang-rt-14-dev slurm-wlm munge pybind11-dev python3-dev
-                                       python3-pytest python3-numpy python3-matplotlib libhdf5-dev python3-h5py)
+                                       python3-pytest python3-numpy python3-matplotlib libhdf5-dev python3-h5py
+                                       doxygen)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -44,7 +44,10 @@ add_library(simcar
 )
 add_library(simcar::simcar ALIAS simcar)
 target_compile_features(simcar PUBLIC cxx_std_17)
-target_link_libraries(simcar PUBLIC Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+# Boost.Odeint is used in src/integrate/simulate.cpp only (no installed header includes Boost),
+# so the installed package does not need it: build interface only
+target_link_libraries(simcar PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:Boost::headers>
+                                                                         nlohmann_json::nlohmann_json)
 target_include_directories(simcar PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
@@ -98,3 +101,18 @@ write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/simcarConfigVersio
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/simcarConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/simcarConfigVersion.cmake" DESTINATION ${SIMCAR_CMAKE_DIR})
+
+# the documentation and the example inputs with the package: PREFIX/share/doc/simcar/ the
+# docs/*.md pages, the scenario schema and examples/run_scenario.cpp (the README's program);
+# PREFIX/share/simcar/examples/ the scenarios, vehicles and profiles (scenarios name vehicles
+# as ../vehicles/, kept by the same layout)
+file(GLOB simcar_doc_pages "${PROJECT_SOURCE_DIR}/docs/*.md")
+install(FILES ${simcar_doc_pages} "${PROJECT_SOURCE_DIR}/docs/scenario.schema.json" "${PROJECT_SOURCE_DIR}/README.md"
+        "${PROJECT_SOURCE_DIR}/LICENSE" DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES "${PROJECT_SOURCE_DIR}/examples/run_scenario.cpp" DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/examples/scenarios" "${PROJECT_SOURCE_DIR}/examples/vehicles"
+        "${PROJECT_SOURCE_DIR}/examples/profiles" DESTINATION ${CMAKE_INSTALL_DATADIR}/simcar/examples)
+
+# the API reference: `cmake --build build --target doc` (Debian's doxygen) writes
+# build/doc/html/index.html from the public headers; warnings go to build/doc/warnings.txt
+include(SimcarDoxygen)

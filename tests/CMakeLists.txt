@@ -2,6 +2,7 @@
 # programs. All run through CTest:  ctest --test-dir build --output-on-failure
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
+include(GNUInstallDirs)  # where the package installs its docs and examples (the packaging test)
 
 add_executable(simcar_tests
   test_main.cpp
@@ -103,14 +104,32 @@ if(TARGET wheelset_characteristics)
             -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/characteristics
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_characteristics.cmake)
 endif()
+if(TARGET run_scenario)
+  # the README's library example: built, run, two finite peaks printed, the same text as README.md's
+  add_test(NAME example.run_scenario
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:run_scenario> -DREADME=${PROJECT_SOURCE_DIR}/README.md
+            -DSOURCE=${PROJECT_SOURCE_DIR}/examples/run_scenario.cpp
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario_example.cmake)
+endif()
 
-# the packaging test: install into a temporary prefix and build an outside project against it
+if(TARGET doc)
+  # the API reference (`cmake --build build --target doc`) builds, with its main pages
+  add_test(NAME doc.doxygen
+    COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN_EXECUTABLE} -DDOXYFILE=${PROJECT_BINARY_DIR}/doc/Doxyfile
+            -DDOC_DIR=${PROJECT_BINARY_DIR}/doc -P ${CMAKE_CURRENT_SOURCE_DIR}/run_doxygen.cmake)
+  set_tests_properties(doc.doxygen PROPERTIES TIMEOUT 120)
+endif()
+
+# the packaging test: install into a temporary prefix and build an outside project against it,
+# with the installed copy of examples/run_scenario.cpp run on an installed example scenario
 add_test(NAME packaging.find_package
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging
     -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer
     -DBUILD_TYPE=$<CONFIG>
+    -DDOCDIR=${CMAKE_INSTALL_DOCDIR} -DDATADIR=${CMAKE_INSTALL_DATADIR}
+    -DCHECK_EXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/run_scenario_example.cmake
     -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run.cmake)
 set_tests_properties(packaging.find_package PROPERTIES TIMEOUT 600)
 

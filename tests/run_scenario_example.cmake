@@ -1,0 +1,25 @@
+# Runs examples/run_scenario (PROGRAM, with SCENARIO when given) and checks that it exits 0 and
+# prints two finite, positive peaks (the lead outer wheel's lateral force, the largest wheel
+# L/V); with README, also that README.md holds the example's source, line for line (the
+# README's program is the one that is built and tested).
+execute_process(COMMAND "${PROGRAM}" ${SCENARIO} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "run_scenario exited with ${rc}: ${out}${err}")
+endif()
+if(NOT out MATCHES "lead outer wheel lateral force: ([0-9]+) lbf at ([0-9]+\\.[0-9]) ft\nlargest single-wheel L/V: ([0-9]+\\.[0-9]+)\n$")
+  message(FATAL_ERROR "run_scenario printed something else than two peaks:\n${out}")
+endif()
+set(force ${CMAKE_MATCH_1})
+set(l_over_v ${CMAKE_MATCH_3})
+if(force LESS_EQUAL 0 OR NOT l_over_v GREATER 0)
+  message(FATAL_ERROR "run_scenario's peaks are not positive: ${force} lbf, L/V ${l_over_v}")
+endif()
+message(STATUS "run_scenario: ${out}")
+if(README)
+  file(READ "${README}" readme)
+  file(READ "${SOURCE}" source)
+  string(FIND "${readme}" "```cpp\n${source}```" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${README} does not hold ${SOURCE} as a ```cpp block, line for line: copy the file into it")
+  endif()
+endif()
