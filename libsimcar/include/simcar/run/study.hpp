@@ -113,9 +113,9 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = 
 /// A limit search's result as the JSON of limit.json (critical_value, bracket, every run).
 std::string limit_json_text(const LimitResult& r);
 
-/// Runs a study into `out_dir` (results.csv, results.json, runs/<id>/, limits/<id>/limit.json;
+/// Runs a study into `out_dir` (results.csv, results.json, `runs/<id>/`, `limits/<id>/limit.json`;
 /// the `simcar study` command adds report.html). jobs <= 0: all cores. Returns the number of failed runs and limit
-/// searches. With `resume`, a run whose runs/<id>/summary.json is whole and was made by the same scenario, and a limit
+/// searches. With `resume`, a run whose `runs/<id>/summary.json` is whole and was made by the same scenario, and a limit
 /// search whose limit.json matches, are read back instead of rerun (a run's summary is written last, so its presence
 /// means the run finished); the tables come out identical to an uninterrupted study.
 int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
@@ -126,8 +126,8 @@ struct StudyOptions {
   int jobs = 0;         ///< threads; <= 0: all cores
   bool resume = false;  ///< reuse every run, limit search and sweep whose inputs' hash matches
   /// Run only part `shard` (1..shards) of `shards` (0: the whole study). A part writes its
-  /// runs' own files (runs/<id>/, limits/<id>/, sweeps/<id>/, which no other part writes) and
-  /// DIR/shards/<shard>/manifest.json, never the tables.
+  /// runs' own files (`runs/<id>/`, `limits/<id>/`, `sweeps/<id>/`, which no other part writes) and
+  /// `DIR/shards/<shard>/manifest.json`, never the tables.
   int shard = 0, shards = 0;
   /// Write the tables from the parts' files, after checking every part is complete and was
   /// made from this study (its content hash); nothing is run.
