@@ -200,7 +200,7 @@ TEST_CASE("results.csv carries each run's scenario parameters and every measure'
       << R"({"run_out_ft": 10, "track": {"lead_in_rail_lengths": 1, "perturbed_rail_lengths": 1}})";
   std::ofstream(base / "study.json") << R"({"name": "columns",
     "runs": [{"id": "missing", "scenario": "nowhere.json"}],
-    "grids": [{"id": "g", "scenario": "s.json", "vary": {"track.curve_deg": [8], "wheel_rail.mu": [0.375]}}]})";
+    "grids": [{"id": "g", "scenario": "s.json", "vary": {"track.curve_deg": [8], "wheel_rail.mu": [0.375], "speed_mph": [12]}}]})";
   const Study st = load_study((base / "study.json").string());
   StudyOptions o;
   o.jobs = 1;
@@ -214,6 +214,8 @@ TEST_CASE("results.csv carries each run's scenario parameters and every measure'
     REQUIRE(it != names.end());
     return static_cast<std::size_t>(it - names.begin());
   };
+  // no two columns share a name (speed_mph, set by the grid, is the parameter column only)
+  for (std::size_t k = 0; k < names.size(); ++k) CHECK(std::count(names.begin(), names.end(), names[k]) == 1);
   // the parameters, after the varied fields, each name carrying its unit
   CHECK(header.rfind("id,status,track.curve_deg,wheel_rail.mu,curve_deg,curve_direction,speed_mph,balance_speed_mph,"
                      "superelevation_in,gauge_min_in,gauge_max_in,alignment_cusp_in,crosslevel_cusp_in,",
@@ -233,8 +235,8 @@ TEST_CASE("results.csv carries each run's scenario parameters and every measure'
   REQUIRE(g.size() == names.size());
   CHECK(g[column("curve_deg")] == "8");
   CHECK(g[column("curve_direction")] == "right");
-  CHECK(g[column("speed_mph")] == "15");
-  CHECK(g[column("balance_speed_mph")] == "15");
+  CHECK(g[column("speed_mph")] == "12");
+  CHECK(g[column("balance_speed_mph")] == "15");  // the balance speed stays the default's
   // balanced at 15 mph on 8 deg (R = 5729.58 / 8 ft = 8594.4 in): E = 2B v^2 / (g R)
   // = 58 x 264^2 / (386.09 x 8594.4) = 1.218 in
   CHECK(std::stod(g[column("superelevation_in")]) == Approx(1.218).epsilon(0.002));

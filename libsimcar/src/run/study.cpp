@@ -749,13 +749,6 @@ std::optional<json> read_record(const fs::path& path, const std::string& hash) {
   return j;
 }
 
-std::vector<std::string> varied_fields(const Study& study) {
-  std::vector<std::string> varied;
-  for (const auto& r : study.runs)
-    for (const auto& [k, v] : r.set)
-      if (std::find(varied.begin(), varied.end(), k) == varied.end()) varied.push_back(k);
-  return varied;
-}
 
 // The scenario's main parameters in results.csv (after the varied fields) and in each run's
 // "parameters" of results.json: what a railway engineer plots the measures against, the same
@@ -788,6 +781,22 @@ const std::array<Parameter, 16>& parameter_columns() {
       {"static_wheel_load_lbf", [](const Scenario& s) { return json(derive(s.vehicle).static_wheel_load); }},
   }};
   return table;
+}
+
+// the fields the study's runs set, each a column of results.csv before the parameters; one that
+// is a parameter column too (speed_mph) is left to that column (the value as run), so that no
+// two columns share a name
+std::vector<std::string> varied_fields(const Study& study) {
+  std::vector<std::string> varied;
+  const auto is_parameter = [](const std::string& k) {
+    for (const Parameter& p : parameter_columns())
+      if (k == p.column) return true;
+    return false;
+  };
+  for (const auto& r : study.runs)
+    for (const auto& [k, v] : r.set)
+      if (!is_parameter(k) && std::find(varied.begin(), varied.end(), k) == varied.end()) varied.push_back(k);
+  return varied;
 }
 
 // a measure's column in results.csv: its name and its unit (wheel_lift_lbf)
