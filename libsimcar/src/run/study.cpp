@@ -749,7 +749,6 @@ std::optional<json> read_record(const fs::path& path, const std::string& hash) {
   return j;
 }
 
-
 // The scenario's main parameters in results.csv (after the varied fields) and in each run's
 // "parameters" of results.json: what a railway engineer plots the measures against, the same
 // names as the scenario's fields, each carrying its unit (docs/study.md). The vehicle file's
