@@ -27,7 +27,6 @@ namespace simcar {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-
 namespace {
 
 // wheel_rail.law = profile: the contact table, built once per run from the two profiles at the
