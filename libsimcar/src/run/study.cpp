@@ -264,7 +264,8 @@ Study load_study(const std::string& path) {
   return st;
 }
 
-LimitResult find_limit(const LimitSearch& search, const std::string& base_dir) {
+LimitResult find_limit(const LimitSearch& search, const std::string& base_dir,
+                       const std::function<void(const LimitProbe&)>& on_probe) {
   const int mi = measure_index(search.measure);
   LimitResult out;
   out.search = search;
@@ -274,6 +275,7 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir) {
     const RunResult r = run_scenario(scenario_of(base_dir, search.scenario_path, set), {});
     const output::Measure& m = r.measures[static_cast<std::size_t>(mi)];
     out.probes.push_back({v, m.peak, m.crossed || r.stats.derailment.occurred});
+    if (on_probe) on_probe(out.probes.back());
     return out.probes.back().crossed;
   };
   double lo = search.from, hi = search.to;
@@ -1013,6 +1015,12 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
   for (std::size_t i = 0; i < nl; ++i)
     if (mine(n + i)) my_limits.push_back(i);
   o.limits = static_cast<int>(my_limits.size());
+  int limits_done = 0;
+  const auto limit_done = [&](bool one_more) {  // under `guard`
+    if (one_more) ++limits_done;
+    if (opt.limit_progress) opt.limit_progress(limits_done, o.limits);
+  };
+  if (o.limits > 0) limit_done(false);
   parallel_for(static_cast<int>(my_limits.size()), opt.jobs, [&](int k) {
     const std::size_t i = my_limits[static_cast<std::size_t>(k)];
     const fs::path rec_file = record_path(out_dir, "limits", study.limits[i].id);
@@ -1021,6 +1029,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
         limit_rows[i] = rec->at("row");
         const std::lock_guard<std::mutex> l(guard);
         ++o.limits_reused;
+        limit_done(true);
         return;
       }
     std::error_code ec;
@@ -1042,6 +1051,8 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
       io::write_file_whole((rec_file.parent_path() / "limit.json").string(), l.dump(2) + "\n");
       write_record(rec_file, p.limit_hash[i], ok, l);
     });
+    const std::lock_guard<std::mutex> g(guard);
+    limit_done(true);
   });
 
   // sweeps, in parallel with each other (each is a sequence of runs)

@@ -50,6 +50,8 @@ struct RunOptions {
   /// The channels timeseries.csv carries, by index into output::channel_table(); empty: all.
   /// Peaks and measures always see every channel at every step.
   std::vector<int> channels;
+  /// Significant digits of each number in timeseries.csv (1-17; 17 round-trips a double).
+  int precision = 6;
   /// Continuation (speed sweeps): start from this state instead of the steady curving state,
   /// with axle 1 at `start_in` along the track.
   std::optional<model::State> initial_state;

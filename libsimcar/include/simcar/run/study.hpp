@@ -14,6 +14,7 @@
 /// Scenario paths are relative to the study file; "set" values are any scenario fields by
 /// dotted path.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -107,8 +108,10 @@ struct LimitResult {
 };
 
 /// Bracketing and bisection on `vary` between `from` and `to` until the bracket is narrower
-/// than `tol`. A derailment counts as crossing. Throws on a failed run.
-LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = ".");
+/// than `tol`. A derailment counts as crossing. Throws on a failed run. `on_probe`, when given,
+/// is called after each run with its probe (a progress line).
+LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = ".",
+                       const std::function<void(const LimitProbe&)>& on_probe = {});
 
 /// A limit search's result as the JSON of limit.json (critical_value, bracket, every run).
 std::string limit_json_text(const LimitResult& r);
@@ -132,6 +135,9 @@ struct StudyOptions {
   /// Write the tables from the parts' files, after checking every part is complete and was
   /// made from this study (its content hash); nothing is run.
   bool merge = false;
+  /// Called (serialised) before the first limit search this process runs and after each one:
+  /// done, total (a progress line; the runs have `run_study`'s Progress).
+  std::function<void(int done, int total)> limit_progress = {};
 };
 
 /// What `run_study` did: failures among the runs and limit searches of the tables it wrote (or,
