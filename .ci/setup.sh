@@ -7,7 +7,7 @@
 # Idempotent; run as root (as on a fresh Debian 12 machine) or with sudo available.
 set -euo pipefail
 
-packages=(cmake make g++ libeigen3-dev libboost-dev nlohmann-json3-dev catch2 libbenchmark-dev)
+packages=(cmake make g++ libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev catch2 libbenchmark-dev)
 [[ "${1:-}" == "test" ]] && packages+=(chromium clang libclang-rt-14-dev slurm-wlm munge pybind11-dev python3-dev
                                        python3-pytest python3-numpy python3-matplotlib libhdf5-dev python3-h5py)
 missing=()
