@@ -47,6 +47,22 @@ if(TARGET simcar_cli)
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/channels.md -DDOC=${PROJECT_SOURCE_DIR}/docs/channels.md
            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_generated_doc.cmake)
   add_test(NAME app.version COMMAND simcar_cli --version)
+  # the command line (CLI11): every command's --help, `simcar version`, --out=DIR; the usage
+  # errors (misspelt options with a suggestion, extra arguments) are cases of tests/bad_inputs
+  foreach(case help version out_equals)
+    add_test(NAME app.cli_${case} COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCASE=${case}
+             -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  endforeach()
+  # `simcar run --precision 3`: 3 significant digits in timeseries.csv. It passes once the recorder
+  # honours RunOptions::precision (the api branch; until then the CLI only sets the field), so it is
+  # disabled while libsimcar/src/run/recorder.cpp does not read `precision`.
+  add_test(NAME app.cli_precision COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCASE=precision
+           -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-precision -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  file(STRINGS ${PROJECT_SOURCE_DIR}/libsimcar/src/run/recorder.cpp recorder_precision REGEX "precision")
+  if(NOT recorder_precision)
+    set_tests_properties(app.cli_precision PROPERTIES DISABLED TRUE)
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/libsimcar/src/run/recorder.cpp)
   add_test(NAME app.unknown_command COMMAND simcar_cli frobnicate)
   set_tests_properties(app.unknown_command PROPERTIES WILL_FAIL TRUE)
   add_test(NAME app.run_sample COMMAND simcar_cli run --out ${CMAKE_CURRENT_BINARY_DIR}/run_sample)

@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.16)
+# The command line (apps/simcar/main.cpp, CLI11): -DCASE=... picks one check.
+#   help       `simcar run --help` exits 0 naming --out; `simcar defaults --help` prints help, not JSON;
+#              `simcar help study` is `simcar study --help`
+#   version    `simcar version` prints what `simcar --version` prints
+#   out_equals `--out=DIR` writes into DIR as `--out DIR` does
+#   precision  `run --precision 3`: every number of timeseries.csv has at most 3 significant digits,
+#              and some have 3 (needs RunOptions::precision honoured by the recorder)
+function(simcar_cli)
+  execute_process(COMMAND "${SIMCAR}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  set(rc "${rc}" PARENT_SCOPE)
+  set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
+endfunction()
+function(expect what)
+  if(NOT (${ARGN}))
+    message(FATAL_ERROR "${what}\n  exit ${rc}\n  stdout: ${out}\n  stderr: ${err}")
+  endif()
+endfunction()
+
+if(CASE STREQUAL "help")
+  foreach(cmd run study limit curve envelope modes track-check contact-table verdicts defaults schema channels
+          parameters check version)
+    simcar_cli(${cmd} --help)
+    expect("simcar ${cmd} --help: exit 0 with its usage on stdout" rc EQUAL 0 AND out MATCHES "simcar ${cmd}")
+    expect("simcar ${cmd} --help: not JSON" NOT out MATCHES "^[ \n]*{")
+  endforeach()
+  simcar_cli(run --help)
+  expect("simcar run --help names --out, --set, --precision"
+         out MATCHES "--out DIR" AND out MATCHES "--set" AND out MATCHES "--precision")
+  simcar_cli(--help)
+  expect("simcar --help lists the commands" rc EQUAL 0 AND out MATCHES "envelope" AND out MATCHES "track-check")
+  simcar_cli(help study)
+  expect("simcar help study is study's help" rc EQUAL 0 AND out MATCHES "--shard")
+elseif(CASE STREQUAL "version")
+  simcar_cli(--version)
+  set(flag "${out}")
+  expect("simcar --version" rc EQUAL 0 AND out MATCHES "^simcar [0-9]+\\.[0-9]+")
+  simcar_cli(version)
+  expect("simcar version prints what --version prints" rc EQUAL 0 AND out STREQUAL flag)
+elseif(CASE STREQUAL "out_equals")
+  file(REMOVE_RECURSE "${OUT_DIR}")
+  simcar_cli(track-check --class 3 --out=${OUT_DIR})
+  expect("simcar track-check --out=DIR" rc EQUAL 0 AND EXISTS "${OUT_DIR}/exceptions.json")
+  simcar_cli(modes --speed-range=15:15 --out=${OUT_DIR}/modes)
+  expect("simcar modes --speed-range=A:B --out=DIR" rc EQUAL 0 AND EXISTS "${OUT_DIR}/modes/modes.json")
+elseif(CASE STREQUAL "precision")
+  file(REMOVE_RECURSE "${OUT_DIR}")
+  simcar_cli(run --precision 3 --output-interval 10ft --channels axle1_left_lateral_force_lbf,body_roll_deg
+             --out ${OUT_DIR})
+  expect("simcar run --precision 3" rc EQUAL 0 AND EXISTS "${OUT_DIR}/timeseries.csv")
+  file(STRINGS "${OUT_DIR}/timeseries.csv" lines)
+  list(REMOVE_AT lines 0)  # the header
+  set(three 0)
+  foreach(line IN LISTS lines)
+    string(REPLACE "," ";" numbers "${line}")
+    foreach(n IN LISTS numbers)
+      # the digits of the mantissa, without sign, point, exponent and leading zeros
+      string(REGEX REPLACE "[eE].*$" "" m "${n}")
+      string(REGEX REPLACE "[-+.]" "" m "${m}")
+      string(REGEX REPLACE "^0+" "" m "${m}")
+      string(REGEX REPLACE "0+$" "" m "${m}")  # %g drops trailing zeros; 1.20 is 3 digits written 1.2
+      string(LENGTH "${m}" digits)
+      expect("timeseries.csv: '${n}' has ${digits} significant digits, more than 3" digits LESS_EQUAL 3)
+      if(digits EQUAL 3)
+        math(EXPR three "${three} + 1")
+      endif()
+    endforeach()
+  endforeach()
+  expect("timeseries.csv: no number with 3 significant digits" three GREATER 0)
+else()
+  message(FATAL_ERROR "unknown CASE '${CASE}'")
+endif()
