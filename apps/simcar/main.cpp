@@ -82,7 +82,12 @@ std::string command_line_name(const CLI::App& app) { return app.get_parent() ? "
 int usage_error(const CLI::App& app, const CLI::ParseError& e) {
   const CLI::App* at = &app;  // the subcommand it happened in, for the --help it names
   for (const CLI::App* sub : app.get_subcommands()) at = sub;
-  std::fprintf(stderr, "simcar: input error: %s; see %s --help\n", e.what(), command_line_name(*at).c_str());
+  std::string what = e.what();
+  // CLI11's "--out: 1 required DIR missing" in the words of the other messages
+  const auto needs = what.find(": 1 required "), missing = what.rfind(" missing");
+  if (needs != std::string::npos && missing != std::string::npos && missing > needs && missing + 8 == what.size())
+    what = what.substr(0, needs) + ": needs a value (" + what.substr(needs + 13, missing - needs - 13) + ")";
+  std::fprintf(stderr, "simcar: input error: %s; see %s --help\n", what.c_str(), command_line_name(*at).c_str());
   return 2;
 }
 

@@ -57,8 +57,11 @@ int study(const StudyArgs& a) {
     if (done == 0) limits_start = now;
     const double spent = std::chrono::duration<double>(now - limits_start).count();
     char text[128];
-    std::snprintf(text, sizeof text, "  %d/%d limit searches, about %.0f s left", done, total,
-                  done > 0 ? spent / done * (total - done) : 0.0);
+    if (done == 0)
+      std::snprintf(text, sizeof text, "  0/%d limit searches", total);
+    else
+      std::snprintf(text, sizeof text, "  %d/%d limit searches, about %.0f s left", done, total,
+                    spent / done * (total - done));
     line.show(text, done == 0 || done == total);
     if (done == total) line.finish();
   };
