@@ -125,6 +125,9 @@ int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
     if (args[0] == "help") {  // simcar help [COMMAND]: as --help
       args.erase(args.begin());
+      bool known = args.empty();
+      for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == args[0];
+      if (!known) refuse_extra(app, args[0]);
       args.push_back("--help");
     }
     std::reverse(args.begin(), args.end());  // CLI11 reads a reversed vector
