@@ -1,6 +1,8 @@
 # apps/: thin command-line drivers over the library. apps/simcar/ is the `simcar` command:
-# main.cpp (the subcommands) and report.cpp (a study's report.html, layout only: the
-# comparison with the report's stated results is run/expected.hpp's).
+# main.cpp (the command line, read with CLI11), commands/*.cpp (one subcommand each), cli.cpp
+# (what they share), report.cpp and envelope_page.cpp (a study's report.html and an envelope's
+# envelope.html, layout only: the comparison with the report's stated results is
+# run/expected.hpp's).
 
 # --- the HTML pages' scripts (report.html, envelope.html) ------------------------------------
 # Chart.js 3 from Debian's libjs-chart.js, the shared plotting (simcar/plot.js) and each page's
@@ -21,10 +23,26 @@ simcar_embed_scripts("${CMAKE_CURRENT_BINARY_DIR}/generated/page_scripts.hpp"
                      EnvelopePageJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/envelope_page.js")
 # --- end of the pages' scripts -----------------------------------------------------------------
 
-add_executable(simcar_cli simcar/main.cpp simcar/report.cpp simcar/envelope_page.cpp)
+add_executable(simcar_cli
+  simcar/main.cpp
+  simcar/cli.cpp
+  simcar/commands/run.cpp
+  simcar/commands/study.cpp
+  simcar/commands/limit.cpp
+  simcar/commands/envelope.cpp
+  simcar/commands/curve.cpp
+  simcar/commands/modes.cpp
+  simcar/commands/track_check.cpp
+  simcar/commands/contact_table.cpp
+  simcar/commands/verdicts.cpp
+  simcar/commands/info.cpp
+  simcar/report.cpp
+  simcar/envelope_page.cpp)
 set_target_properties(simcar_cli PROPERTIES OUTPUT_NAME simcar)
 target_include_directories(simcar_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 find_package(nlohmann_json 3.2 REQUIRED)
-target_link_libraries(simcar_cli PRIVATE simcar::simcar nlohmann_json::nlohmann_json)
+# the command line (Debian 12: libcli11-dev, header-only; CONFIG file in /usr/share/cmake/CLI11)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+target_link_libraries(simcar_cli PRIVATE simcar::simcar nlohmann_json::nlohmann_json CLI11::CLI11)
 simcar_set_warnings(simcar_cli)
 install(TARGETS simcar_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
