@@ -55,16 +55,9 @@ if(TARGET simcar_cli)
     add_test(NAME app.cli_${case} COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCASE=${case}
              -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
   endforeach()
-  # `simcar run --precision 3`: 3 significant digits in timeseries.csv. It passes once the recorder
-  # honours RunOptions::precision (the api branch; until then the CLI only sets the field), so it is
-  # disabled while libsimcar/src/run/recorder.cpp does not read `precision`.
+  # `simcar run --precision 3`: 3 significant digits in timeseries.csv
   add_test(NAME app.cli_precision COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCASE=precision
            -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-precision -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
-  file(STRINGS ${PROJECT_SOURCE_DIR}/libsimcar/src/run/recorder.cpp recorder_precision REGEX "precision")
-  if(NOT recorder_precision)
-    set_tests_properties(app.cli_precision PROPERTIES DISABLED TRUE)
-  endif()
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/libsimcar/src/run/recorder.cpp)
   add_test(NAME app.unknown_command COMMAND simcar_cli frobnicate)
   set_tests_properties(app.unknown_command PROPERTIES WILL_FAIL TRUE)
   add_test(NAME app.run_sample COMMAND simcar_cli run --out ${CMAKE_CURRENT_BINARY_DIR}/run_sample)
