@@ -193,3 +193,97 @@ TEST_CASE("model::jacobian agrees with central differences of the whole model", 
   }
   CHECK(checked >= 6 * model::kStates * 9 / 10);  // at most a tenth of the columns at a knee
 }
+
+// --- full-implicit: TR-BDF2 on the full 32-state model (integrate/simulate.hpp) ---------------
+
+namespace {
+
+// the channels whose peaks are compared: the lead wheelset's lateral forces, a truck's lateral
+// force, the body and a truck's lateral displacements, a bolster's roll
+const std::vector<std::string> kFullChannels{"axle1_left_lateral_force_lbf",
+                                             "axle1_right_lateral_force_lbf",
+                                             "axle3_left_lateral_force_lbf",
+                                             "truck_a_lateral_force_lbf",
+                                             "body_lateral_in",
+                                             "truck_a_lateral_in"};
+
+// the relative difference of a channel's max and min peaks, over the channel's magnitude
+double peak_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& channel) {
+  const double amax = a.at(channel).at("max"), amin = a.at(channel).at("min");
+  const double bmax = b.at(channel).at("max"), bmin = b.at(channel).at("min");
+  const double scale = std::max(std::fabs(bmax), std::fabs(bmin));
+  return std::max(std::fabs(amax - bmax), std::fabs(amin - bmin)) / scale;
+}
+
+}  // namespace
+
+TEST_CASE("full-implicit: the sample's peaks within 1 % of Dormand-Prince at a tight tolerance, in fewer steps",
+          "[integrate]") {
+  Scenario s = load_scenario("", {"integrator=full"});
+  s.full_relative_tolerance = 1e-9;
+  s.full_absolute_tolerance = 1e-11;
+  const Outcome reference = outcome_of(s);
+  REQUIRE_FALSE(reference.failed);
+  s.integrator = integrate::Integrator::full_implicit;
+  const Outcome implicit = outcome_of(s);
+  INFO(implicit.error);
+  REQUIRE_FALSE(implicit.failed);
+  for (const std::string& c : kFullChannels) {
+    INFO("channel " << c << ": " << implicit.peaks.at(c).dump() << " against " << reference.peaks.at(c).dump());
+    CHECK(peak_difference(implicit.peaks, reference.peaks, c) <= 0.01);
+  }
+  CHECK(implicit.steps * 5 < reference.steps);  // its step follows accuracy, not the stiffest slope
+}
+
+TEST_CASE("full-implicit: converges on Dormand-Prince as the tolerance tightens", "[integrate]") {
+  Scenario s = load_scenario("", {"integrator=full"});
+  s.full_relative_tolerance = 1e-9;
+  s.full_absolute_tolerance = 1e-11;
+  const double reference = run_scenario(s, {}).peak_axle1_left_force_lbf;
+  s.integrator = integrate::Integrator::full_implicit;
+  double previous_error = 1.0;
+  long previous_steps = 0;
+  for (double tol : {1e-2, 1e-3, 1e-4}) {
+    s.tolerance = tol;
+    const RunResult r = run_scenario(s, {});
+    const double e = std::fabs(r.peak_axle1_left_force_lbf / reference - 1.0);
+    INFO("tolerance " << tol << ": peak " << r.peak_axle1_left_force_lbf << " lb against " << reference << ", "
+                      << r.stats.steps << " steps");
+    CHECK(r.stats.steps > previous_steps);
+    CHECK(e < std::max(previous_error, 1e-4));  // closer, down to 0.01 % (the reference's own error)
+    previous_error = e;
+    previous_steps = r.stats.steps;
+  }
+  CHECK(previous_error <= 0.002);
+}
+
+TEST_CASE("report accuracy: full-implicit's peaks within 1 % of Dormand-Prince on report runs", "[report][integrate]") {
+  const Study study = load_study(kStudy);
+  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
+  const std::vector<std::string> picked{"10-1", "C-5", "5-10"};
+  std::vector<Outcome> out(2 * picked.size());
+  const int n = static_cast<int>(picked.size());
+  parallel_for(2 * n, 0, [&](int job) {
+    const std::string& id = picked[static_cast<std::size_t>(job % n)];
+    const auto it = std::find_if(study.runs.begin(), study.runs.end(), [&](const auto& r) { return r.id == id; });
+    std::vector<std::string> set;
+    for (const auto& [k, v] : it->set) set.push_back(k + "=" + v);
+    Scenario s = load_scenario(it->scenario_path.empty() ? "" : dir + "/" + it->scenario_path, set);
+    s.integrator = job < n ? integrate::Integrator::full_implicit : integrate::Integrator::full;
+    s.full_relative_tolerance = 1e-9;
+    s.full_absolute_tolerance = 1e-11;
+    out[static_cast<std::size_t>(job)] = outcome_of(s);
+  });
+  for (std::size_t j = 0; j < picked.size(); ++j) {
+    const Outcome &a = out[j], &c = out[j + picked.size()];
+    INFO("run " << picked[j] << (a.failed ? ": full-implicit failed: " + a.error : "")
+                << (c.failed ? ": full failed: " + c.error : ""));
+    REQUIRE(a.failed == c.failed);
+    if (a.failed) continue;
+    CHECK(a.derailed == c.derailed);
+    for (const std::string& ch : kFullChannels) {
+      INFO("channel " << ch << ": " << a.peaks.at(ch).dump() << " against " << c.peaks.at(ch).dump());
+      CHECK(peak_difference(a.peaks, c.peaks, ch) <= 0.01);
+    }
+  }
+}

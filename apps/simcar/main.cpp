@@ -43,7 +43,7 @@ using namespace simcar;
 int usage(std::FILE* to) {
   std::fprintf(to,
                "usage: simcar <command>\n"
-               "  run [SCENARIO.json] [--out DIR] [--integrator full|reduced-lagged|reduced-newton]\n"
+               "  run [SCENARIO.json] [--out DIR] [--integrator full|reduced-lagged|reduced-newton|full-implicit]\n"
                "      [--dt S] [--set dotted.path=value ...] [--output-interval 0.01s|1ft]\n"
                "      [--channels name,name,...] [--format csv|hdf5]\n"
                "              run a scenario (default: the report's sample run), write\n"

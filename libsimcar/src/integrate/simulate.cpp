@@ -1,4 +1,4 @@
-// The three integrators: see simcar/integrate/simulate.hpp.
+// The four integrators: see simcar/integrate/simulate.hpp.
 #include "simcar/integrate/simulate.hpp"
 
 #include <Eigen/Dense>
@@ -385,8 +385,10 @@ RunStats run_reduced_newton(const model::Model& m, const Course& course, const S
 // t, t + gamma h and t + h, evaluated afresh.
 //
 // If a stage does not converge with a fresh Jacobian the step is cut by 4; below kFallbackStep
-// the run takes kFallbackRun steps of the fixed-step scheme (run_reduced_adaptive). With
-// `inertia` every row is differential (the trucks' own inertia: the full model's equations).
+// the run takes kFallbackRun steps of the fixed-step scheme (run_adaptive). With `inertia`
+// every row is differential (the trucks' own inertia: the full model's equations): that is
+// `full-implicit`, the same method on the full 32-state ODE x' = f(x, u), whose Newton matrix
+// is I - d h J_f and whose error is measured on all 32 states.
 class TrBdf2 {
  public:
   TrBdf2(const model::Model& m, const Settings& s) : m_(m), s_(s) {
@@ -462,6 +464,7 @@ class TrBdf2 {
       // accepted: the end point, its rates (K3 of a stiffly accurate method is the end's x_1')
       x_prev_ = x_;
       k_prev_ = k1_;
+      last_inertia_ = inertia;
       v_mid_ = y2;
       h_last_ = h;
       x_ = y3;
@@ -486,7 +489,7 @@ class TrBdf2 {
     const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + theta, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
     State out;
     for (int i = 0; i < kStates; ++i) {
-      if (differential(i, false)) {
+      if (differential(i, last_inertia_)) {
         out[i] = h00 * x_prev_[i] + h10 * h * k_prev_[i] + h01 * x_[i] + h11 * h * k1_[i];
       } else {  // the quadratic through 0, gamma, 1
         const double a = x_prev_[i], b = v_mid_[i], c = x_[i], g = kGamma;
@@ -594,6 +597,7 @@ class TrBdf2 {
   State x_ = State::Zero(), k1_ = State::Zero();  // the current point and its rates
   State x_prev_ = State::Zero(), k_prev_ = State::Zero(), v_mid_ = State::Zero();
   double h_last_ = 0;
+  bool last_inertia_ = false;  // the last accepted step's rows (for the interpolant)
   track::Inputs in_end_{};
   State floor_, peak_, weight_;
   Coords scale_;
@@ -621,8 +625,12 @@ std::vector<double> joint_times(const Course& c, double duration) {
   return out;
 }
 
-RunStats run_reduced_adaptive(const model::Model& m, const Course& course, const Settings& s, double duration,
-                              const State& x0, Emitter& emit, RunStats& st) {
+// The error-controlled TR-BDF2 run: the reduced model (reduced-newton, dt = 0) or, with
+// `full_model`, the full 32-state model (full-implicit), whose Newton iteration always has a
+// solution for a small enough step (so no fold and no fixed-step fallback: below
+// kFullMinStep the run fails)
+RunStats run_adaptive(const model::Model& m, const Course& course, const Settings& s, double duration, const State& x0,
+                      bool full_model, Emitter& emit, RunStats& st) {
   TrBdf2 stepper(m, s);
   const track::Inputs in0 = course.inputs(0.0);
   stepper.start(x0, input_vector(in0), st);
@@ -637,6 +645,7 @@ RunStats run_reduced_adaptive(const model::Model& m, const Course& course, const
   // where Newton fails at steps down to kFallbackStep, kFallbackRun fixed steps (below)
   constexpr double kFallbackStep = 1e-4;
   constexpr int kFallbackRun = 20;
+  constexpr double kFullMinStep = 1e-8;
   std::unique_ptr<NewtonStepper> fixed;
   double h = std::min(1e-3, h_max), t = 0.0;
   long next_output = 1;
@@ -653,13 +662,17 @@ RunStats run_reduced_adaptive(const model::Model& m, const Course& course, const
     bool rejected = false;
     double err = 0.0;
     bool fold = false;
-    while (!stepper.attempt(course, t, step, false, st, err)) {
+    while (!stepper.attempt(course, t, step, full_model, st, err)) {
       ++st.rejected_steps;
       rejected = true;
       if (std::isfinite(err)) {
         step *= std::max(0.2, 0.9 * std::pow(err, -1.0 / 3.0));
-      } else if (step > kFallbackStep) {
+      } else if (step > (full_model ? kFullMinStep : kFallbackStep)) {
         step *= 0.25;
+      } else if (full_model) {
+        fail(course, t,
+             "full-implicit: the stage's Newton iteration did not converge at a step of " +
+                 detail::format_number(step) + " s");
       } else {
         fold = true;
         break;
@@ -727,7 +740,8 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
       case Integrator::reduced_lagged: return run_reduced_lagged(m, course, fixed, duration, x0, emit, st);
       case Integrator::reduced_newton:
         return s.dt > 0.0 ? run_reduced_newton(m, course, s, duration, x0, emit, st)
-                          : run_reduced_adaptive(m, course, s, duration, x0, emit, st);
+                          : run_adaptive(m, course, s, duration, x0, false, emit, st);
+      case Integrator::full_implicit: return run_adaptive(m, course, s, duration, x0, true, emit, st);
     }
   } catch (const Derailed& stop) {
     st.derailment = stop.what;

@@ -4,6 +4,12 @@
 ///
 ///  - `full`: all 32 states with their masses, Boost.Odeint's adaptive Dormand-Prince 5(4)
 ///    with dense output (the reference; explicit, so its step follows the stiffest mode).
+///  - `full-implicit`: the same 32-state model by the same TR-BDF2 as reduced-newton's adaptive
+///    step, every state differential (the trucks with their masses), the Newton matrix
+///    I - d h J from the analytic model::jacobian, the step from the embedded error estimate
+///    and `tolerance` (always error-controlled: Settings::dt is unused), so the step follows
+///    the accuracy asked for, not the stiffest slope (eigenvalues to -11,300 1/s). Observed
+///    at every accepted step and at each multiple of Settings::output_interval.
 ///  - `reduced-lagged`: SIMCAR's own scheme (App. B.4.2). Truck and bolster inertia are zero;
 ///    their velocities x_2 come from one step x_2,n+1 = x_2,n - F22^-1 Q_T(x_1,n, x_2,n, u_n+1)
 ///    with the linear F22 (exactly the report's x_2 = -F22^-1 (F21 x_1 + D_2 f + G_2 u) with f
@@ -41,15 +47,16 @@
 
 namespace simcar::integrate {
 
-enum class Integrator { full, reduced_lagged, reduced_newton };
+enum class Integrator { full, reduced_lagged, reduced_newton, full_implicit };
 /// The names a scenario uses (core/choices.hpp).
-constexpr std::array<Choice<Integrator>, 3> choices(Integrator) {
+constexpr std::array<Choice<Integrator>, 4> choices(Integrator) {
   return {{{Integrator::full, "full"},
            {Integrator::reduced_lagged, "reduced-lagged"},
-           {Integrator::reduced_newton, "reduced-newton"}}};
+           {Integrator::reduced_newton, "reduced-newton"},
+           {Integrator::full_implicit, "full-implicit"}}};
 }
 
-/// "full", "reduced-lagged", "reduced-newton".
+/// "full", "reduced-lagged", "reduced-newton", "full-implicit".
 std::string to_string(Integrator i);
 /// Throws InputError (field `integrator`) for any other name.
 Integrator integrator_from_string(const std::string& name);
@@ -86,15 +93,15 @@ struct Settings {
   /// 0: `reduced-newton` chooses its step from its error estimate and `tolerance` (TR-BDF2,
   /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep.
   double dt = 0.005;
-  /// reduced-newton adaptive: the local error allowed per step, relative to each state's scale
+  /// reduced-newton adaptive and full-implicit: the local error allowed per step, relative to each state's scale
   /// (a floor plus its running peak magnitude; floors 0.01 in, 0.1 in/s, 1e-4 rad,
   /// 1e-3 rad/s). At the default 1e-3 the derailment and measure verdicts of the report runs
   /// are those of the fixed 0.5 ms step, but not every channel's peak is within 1 % of it
   /// (docs/performance.md), so the scenarios' default stays the fixed step.
   double tolerance = 1e-3;
-  /// reduced-newton adaptive: the largest step, s.
+  /// reduced-newton adaptive and full-implicit: the largest step, s.
   double max_step = 0.02;
-  /// reduced-newton adaptive: besides every accepted step, the observer is called at every
+  /// reduced-newton adaptive and full-implicit: besides every accepted step, the observer is called at every
   /// multiple of this interval, s, at the interpolated state (0: only at the steps).
   double output_interval = 0.0;
   double relative_tolerance = 1e-7;  ///< `full` only
@@ -129,7 +136,6 @@ struct Course {
   double distance(double t) const { return start + speed * t; }
   track::Inputs inputs(double t) const { return track::inputs_at(*track, car, distance(t), speed); }
 };
-
 
 /// A wheel whose flange is more than this beyond initial flange contact has climbed over the
 /// rail head (the AAR flange is about 1 in deep): the car has derailed and the model of small
