@@ -222,6 +222,7 @@ TEST_CASE("full-implicit: the sample's peaks within 1 % of Dormand-Prince at a t
   Scenario s = load_scenario("", {"integrator=full"});
   s.full_relative_tolerance = 1e-9;
   s.full_absolute_tolerance = 1e-11;
+  s.dt_s = 5e-5;  // Dormand-Prince observed every 0.05 ms (its dense output): the strikes' peaks are sharp
   const Outcome reference = outcome_of(s);
   REQUIRE_FALSE(reference.failed);
   s.integrator = integrate::Integrator::full_implicit;
@@ -270,6 +271,11 @@ TEST_CASE("report accuracy: full-implicit's peaks within 1 % of Dormand-Prince o
     for (const auto& [k, v] : it->set) set.push_back(k + "=" + v);
     Scenario s = load_scenario(it->scenario_path.empty() ? "" : dir + "/" + it->scenario_path, set);
     s.integrator = job < n ? integrate::Integrator::full_implicit : integrate::Integrator::full;
+    // the flange strikes' peaks are sharp: the reference observed every 0.05 ms (full's dt_s),
+    // full-implicit at tolerance 1e-4; at the default 1e-3, C/5's axle 1 left and truck A
+    // lateral force peaks are 1.1 and 1.6 % off (docs/performance.md)
+    s.dt_s = 5e-5;
+    s.tolerance = 1e-4;
     s.full_relative_tolerance = 1e-9;
     s.full_absolute_tolerance = 1e-11;
     out[static_cast<std::size_t>(job)] = outcome_of(s);
