@@ -91,7 +91,8 @@ struct Settings {
   Integrator method = Integrator::reduced_newton;
   /// s: > 0: the fixed step of the reduced integrators and the observation interval of `full`.
   /// 0: `reduced-newton` chooses its step from its error estimate and `tolerance` (TR-BDF2,
-  /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep.
+  /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep. Unused by
+  /// `full-implicit` (always error-controlled).
   double dt = 0.005;
   /// reduced-newton adaptive and full-implicit: the local error allowed per step, relative to each state's scale
   /// (a floor plus its running peak magnitude; floors 0.01 in, 0.1 in/s, 1e-4 rad,

@@ -180,7 +180,7 @@ void visit_top_fields(Scenario& s, V&& v) {
   v.number(FieldDoc{"speed_mph", "mph", "running speed"}, s.speed_mph, 0.1, 150.0);
   v.choice(FieldDoc{"integrator", "", "reduced-newton (state reduction, Newton on the truck equations), reduced-lagged (SIMCAR's App. B.4.2 scheme), full (all 32 states, Dormand-Prince) or full-implicit (all 32 states, TR-BDF2 from tolerance)"},
            s.integrator);
-  v.number(FieldDoc{"dt_s", "s", "fixed step of the reduced integrators (at least 1e-6 s), output interval of full; 0: reduced-newton's adaptive step (TR-BDF2) from tolerance"},
+  v.number(FieldDoc{"dt_s", "s", "fixed step of the reduced integrators (at least 1e-6 s), output interval of full; 0: reduced-newton's adaptive step (TR-BDF2) from tolerance; unused by full-implicit"},
            s.dt_s, 0.0, 0.1);
   v.number(FieldDoc{"tolerance", "", "reduced-newton with dt_s = 0, and full-implicit: the local error tolerance, relative to each state's running peak"},
            s.tolerance, 1e-8, 0.1);
