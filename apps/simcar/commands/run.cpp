@@ -115,7 +115,7 @@ Action add_run(CLI::App& parent) {
   add_scenario(*app, a->path);
   add_value(*app, "--out", a->out, "DIR", "the output folder (default: out)");
   a->integrator_opt = add_value(*app, "--integrator", a->integrator, "NAME",
-                                "full, reduced-lagged or reduced-newton (= --set integrator=NAME)");
+                                "one of " + choice_list<integrate::Integrator>() + " (= --set integrator=NAME)");
   a->dt_opt = add_value(*app, "--dt", a->dt, "S", "the time step, s (= --set dt_s=S)");
   a->set_opt = add_value(*app, "--set", a->sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
   add_value(*app, "--output-interval", a->interval, "0.01s|1ft",
