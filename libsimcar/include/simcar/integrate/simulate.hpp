@@ -110,7 +110,6 @@ struct Settings {
   NewtonOptions newton{};
 };
 
-/// The 19 track inputs as the model's input vector u_1..u_19.
 /// The track inputs as the model's input vector: u_1..u_19 of App. C.3.4, then the chord
 /// geometry of a varying curvature (model/state.hpp). A truck's roll input carries the design
 /// cant's difference from the body's (zero on a constant curve).
