@@ -19,6 +19,8 @@
 #include "simcar/run/run.hpp"
 #include "simcar/run/study.hpp"
 
+#include "jacobian_check.hpp"
+
 using namespace simcar;
 
 namespace {
@@ -157,7 +159,6 @@ TEST_CASE("model::jacobian agrees with central differences of the whole model", 
   const Prepared p(sc);
   const integrate::Course course = p.course();
   const integrate::SteadyState steady = integrate::solve_steady(p.model, p.start_inputs());
-  model::Data d;
   int checked = 0;
   for (int trial = 0; trial < 6; ++trial) {
     model::State x = steady.x;
@@ -167,29 +168,7 @@ TEST_CASE("model::jacobian agrees with central differences of the whole model", 
       x[i] += (i % 2 == 0 ? 0.02 : 0.3) * a * (trial / 5.0);
     }
     const model::InputVector u = integrate::input_vector(course.inputs(0.37 * trial));
-    model::StateMatrix J;
-    model::jacobian(p.model, x, u, d, J);
-    model::State r0;
-    model::derivative(p.model, x, u, d, r0);
-    for (int j = 0; j < model::kStates; ++j) {
-      const double h = 1e-6 * std::max(j % 2 == 0 ? 1e-2 : 1.0, std::fabs(x[j]));
-      model::State xp = x, xm = x, rp, rm;
-      xp[j] += h;
-      xm[j] -= h;
-      model::derivative(p.model, xp, u, d, rp);
-      model::derivative(p.model, xm, u, d, rm);
-      const model::State fd = (rp - rm) / (2.0 * h);
-      // a central difference across an element's knee is no derivative: skip such columns
-      // (one-sided differences disagree)
-      const model::State fwd = (rp - r0) / h, bwd = (r0 - rm) / h;
-      const double scale = fd.cwiseAbs().maxCoeff() + 1e-6;
-      if ((fwd - bwd).cwiseAbs().maxCoeff() > 1e-3 * scale) continue;
-      INFO("trial " << trial << ", column " << j);
-      // 1e-3: the wheel/rail part of J is a forward difference (error of order fd_step times the
-      // law's curvature, large near flange contact); an error of the chain rule would be of order 1
-      CHECK((J.col(j) - fd).cwiseAbs().maxCoeff() <= 1e-3 * scale);
-      ++checked;
-    }
+    checked += testing::check_jacobian_columns(p.model, x, u, trial);
   }
   CHECK(checked >= 6 * model::kStates * 9 / 10);  // at most a tenth of the columns at a knee
 }

@@ -17,6 +17,8 @@
 #include "simcar/run/run.hpp"
 #include "simcar/run/study.hpp"
 
+#include "jacobian_check.hpp"
+
 using namespace simcar;
 
 namespace {
@@ -180,30 +182,11 @@ TEST_CASE("profile law in the vehicle: model::jacobian agrees with differences o
   // on the treads (the trailing axles) and in flange contact (the lead axle) of the steady curve,
   // perturbed
   const integrate::SteadyState steady = integrate::solve_steady(p.model, u);
-  model::Data d;
   int checked = 0;
   for (int trial = 0; trial < 3; ++trial) {
     model::State x = steady.x;
     for (int i = 0; i < model::kStates; ++i) x[i] += (i % 2 == 0 ? 0.002 : 0.05) * std::sin(1.3 * i + trial);
-    model::StateMatrix J;
-    model::jacobian(p.model, x, u, d, J);
-    model::State r0;
-    model::derivative(p.model, x, u, d, r0);
-    for (int j = 0; j < model::kStates; ++j) {
-      const double h = 1e-6 * std::max(j % 2 == 0 ? 1e-2 : 1.0, std::fabs(x[j]));
-      model::State xp = x, xm = x, rp, rm;
-      xp[j] += h;
-      xm[j] -= h;
-      model::derivative(p.model, xp, u, d, rp);
-      model::derivative(p.model, xm, u, d, rm);
-      const model::State fd = (rp - rm) / (2.0 * h);
-      const model::State fwd = (rp - r0) / h, bwd = (r0 - rm) / h;
-      const double scale = fd.cwiseAbs().maxCoeff() + 1e-6;
-      if ((fwd - bwd).cwiseAbs().maxCoeff() > 1e-3 * scale) continue;  // a knee: no derivative
-      INFO("trial " << trial << ", column " << j);
-      CHECK((J.col(j) - fd).cwiseAbs().maxCoeff() <= 1e-3 * scale);
-      ++checked;
-    }
+    checked += testing::check_jacobian_columns(p.model, x, u, trial);
   }
   CHECK(checked >= 3 * model::kStates * 3 / 4);
 }
