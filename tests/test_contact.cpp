@@ -4,6 +4,7 @@
 // linear theory and full slip, and the drop-in law's continuity and mirror.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -398,13 +399,40 @@ TEST_CASE("profile law: continuous in y on the treads, flange to flange", "[cont
   for (double psi : {-0.008, 0.0, 0.008}) CHECK(worst_step(law, psi, -end, end, h) < 2e6 * h);
 }
 
-// KNOWN DEFECT (docs/contact.md, limits): through the two-point band and the rail-compliance
-// ramp of this pair the law steps by 100 to 1,300 lb (the compliance iteration picks different
-// roots of a non-monotone flange force). Marked shouldfail: it reports once that is fixed.
-TEST_CASE("profile law: continuous in y through the flange contact", "[contact][law][!shouldfail]") {
+// Through the two-point band and the rail-compliance ramp: the law once stepped here by 100 to
+// 1,300 lb (the table's axle-to-rail-level map jumped by 0.00023 in where the flange takes the
+// contact, and the rail's give was solved on either side of that jump; law.cpp).
+TEST_CASE("profile law: continuous in y through the flange contact", "[contact][law]") {
   const ProfileLaw law = aar_law();
   const double yf = law.table->flange_contact_y(), h = 2e-5;
   CHECK(worst_step(law, 0.0, yf - 0.002, yf + 0.03, h) < 2e6 * h);
+  // and with the wheelset yawed either way (the flange's creep changes, not the geometry)
+  for (double psi : {-0.008, 0.008}) CHECK(worst_step(law, psi, yf - 0.002, yf + 0.03, h) < 2e6 * h);
+}
+
+TEST_CASE("profile law: continuous in the wheel load through the flange contact", "[contact][law]") {
+  // the left wheel's load swept from 5 to 60 kip in steps of 5 lb at shifts in the two-point
+  // band (0.345 in), on the flange with the tread still loaded (0.36 in) and far up the flange
+  // (0.40 in): a wheel's lateral force grows with its load at most by the flange's L/V, and
+  // steepest (about 4 lb/lb) where the tread unloads; bound 10 lb/lb. The old law stepped by
+  // 1,321 lb at 0.36 in and 29.4 kip.
+  const ProfileLaw law = aar_law();
+  const double h = 5.0;
+  for (double y : {0.345, 0.36, 0.40}) {
+    wheelrail::WheelsetState w = state(y, 0.0);
+    w.load_left = 5000.0;
+    wheelrail::WheelsetForces prev = wheelset_forces(law, w);
+    double worst = 0.0;
+    for (double v = 5000.0 + h; v < 60000.0; v += h) {
+      w.load_left = v;
+      const wheelrail::WheelsetForces f = wheelset_forces(law, w);
+      worst = std::max({worst, std::fabs(f.force_left - prev.force_left), std::fabs(f.force_right - prev.force_right),
+                        std::fabs(f.yaw_moment - prev.yaw_moment) / 30.0});
+      prev = f;
+    }
+    INFO("y = " << y);
+    CHECK(worst < 10.0 * h);
+  }
 }
 
 TEST_CASE("profile law: a flanging wheel's L/V lies between Nadal's limit and tan(flange angle)", "[contact][law]") {

@@ -1,7 +1,9 @@
 // The profile-based wheel/rail law (contact/law.hpp).
 #include "simcar/contact/law.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "simcar/core/error.hpp"
 
@@ -28,10 +30,51 @@ ProfileLaw make_profile_law(std::shared_ptr<const ContactTable> table, const Pro
   law.table = std::move(table);
   law.params = params;
   law.shear_modulus = law.table->setup().material.shear_modulus();
+  // The table maps the axle's shift y to its rail-level shift yc by a grid of nodes every row
+  // step in y up to the last node before the turning point (geometry.hpp), and from the turning
+  // point on by yc = y + offset; between that last node and the turning point it extrapolates
+  // the last cell, so yc jumps at the turning point (0.00023 in on AAR-1B/136RE at y = 0.34005
+  // in, where the 75 deg flange takes the contact: a 1,570 lb step of the rigid law). The law
+  // bridges that sliver with the exact inverse of the rows' y = yc - r0 sin(roll), which meets
+  // the grid's node and the turning point's row: continuous. Same search as the table's.
+  const std::vector<ContactRow>& rows = law.table->rows();
+  const std::size_t mid = rows.size() / 2;
+  std::size_t turn = rows.size() - 1;
+  for (std::size_t j = mid + 1; j < rows.size(); ++j)
+    if (!(rows[j].axle_y > rows[j - 1].axle_y)) {
+      turn = j - 1;
+      break;
+    }
+  const double step = rows[1].y - rows[0].y;
+  const double last_node = std::floor(rows[turn].axle_y / step) * step;
+  std::size_t k = mid;
+  while (k + 1 < turn && rows[k + 1].axle_y <= last_node) ++k;
+  if (k + 1 <= turn && rows[turn].axle_y > last_node && rows[k].axle_y <= last_node) {
+    law.map_exact_from = last_node;
+    law.map_exact_to = rows[turn].axle_y;
+    law.map_row_begin = k;
+    law.map_row_end = turn;
+  }
   return law;
 }
 
 namespace {
+
+// The rail-level shift yc of axle shift y (and dyc/dy): the table's map, with its last sliver
+// before the turning point bridged exactly (make_profile_law).
+double rail_level_shift(const ProfileLaw& law, double y, double* slope) {
+  const double ay = std::fabs(y);
+  if (!(ay > law.map_exact_from && ay < law.map_exact_to)) return law.table->rail_level_shift(y, slope);
+  const std::vector<ContactRow>& rows = law.table->rows();
+  std::size_t k = law.map_row_begin;
+  while (k + 1 < law.map_row_end && rows[k + 1].axle_y <= ay) ++k;
+  const ContactRow& a = rows[k];
+  const ContactRow& b = rows[k + 1];
+  const double dyc = (b.y - a.y) / (b.axle_y - a.axle_y);
+  if (slope) *slope = dyc;
+  const double yc = a.y + (ay - a.axle_y) * dyc;
+  return y < 0.0 ? -yc : yc;
+}
 
 // Elastic split of a wheel's vertical load V over its two slots (law.hpp): both see the
 // vertical approach D; N_k = K_k (D - g_k)^(3/2), K_k = (cos(angle_k)/approach_k)^(3/2) (Hertz,
@@ -124,8 +167,15 @@ struct SideResult {
 };
 
 void evaluate_side(const ProfileLaw& law, int side, double q, double load, const Kinematics& kin0, SideResult& r) {
-  double slope = 1.0;
-  law.table->lookup(law.table->rail_level_shift(q, &slope), r.row);
+  law.table->lookup(rail_level_shift(law, q, nullptr), r.row);
+  // dyc/dy, the rail-level rate of the lateral creepage: the map is piecewise linear, its slope
+  // steps at every node (from 1.8 to 6.8 to 1.0 within 0.0001 in where the flange takes the
+  // contact on AAR-1B/136RE), and a step in it is a step in the lateral creep force at any
+  // ydot: the central difference over one table step instead, continuous in y (the same
+  // derivative to first order; on the treads, where the map is nearly straight, it hardly
+  // differs)
+  const double dq = law.table->rows()[1].y - law.table->rows()[0].y;
+  const double slope = (rail_level_shift(law, q + dq, nullptr) - rail_level_shift(law, q - dq, nullptr)) / (2.0 * dq);
   Kinematics kin = kin0;
   kin.y_dot_over_v *= std::min(slope, 20.0);  // the rail-level rate, capped at the turning point
   const ContactPoint* p = r.row.point[side];
@@ -169,7 +219,7 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
   double rbar[2];
   ContactRow rows0[2];
   for (int s = 0; s < 2; ++s) {
-    table.lookup(table.rail_level_shift(q0[s]), rows0[s]);
+    table.lookup(rail_level_shift(law, q0[s], nullptr), rows0[s]);
     const ContactPoint* p = rows0[s].point[s];
     const double tau[2] = {0.0, 0.0};
     double n[2];
@@ -181,38 +231,53 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
   const double inv_v = 1.0 / w.speed;
   const Kinematics kin{2.0 / (rbar[0] + rbar[1]), w.y_dot * inv_v, w.psi, w.psi_dot * inv_v};
 
-  SideResult res[2];
-  for (int s = 0; s < 2; ++s) {
+  // the flanged rail gives way laterally: its table shift is q = q0 - F_flange(q)/K, by
+  // regula falsi on h(q) = q - q0 + F_flange(q)/K (h(q0) >= 0, h(q0 - 4V/K) <= 0)
+  auto solve_side = [&](int s, const Kinematics& k, SideResult& r) {
     const double sg = s == left ? 1.0 : -1.0;  // the side's outward direction in y
-    // the flanged rail gives way laterally: its table shift is q = q0 - F_flange(q)/K, by
-    // regula falsi on h(q) = q - q0 + F_flange(q)/K (increasing; h(q0) >= 0, h(q0 - F(q0)/K) <= 0)
-    const double qs0 = sg * q0[s];  // the side's own shift, + toward its rail
-    evaluate_side(law, s, q0[s], load[s], kin, res[s]);
+    const double qs0 = sg * q0[s];             // the side's own shift, + toward its rail
+    evaluate_side(law, s, q0[s], load[s], k, r);
     const double k_rail = prm.rail_lateral_stiffness;
-    if (k_rail > 0.0 && res[s].flange_lateral > 0.0 && load[s] > 0.0) {
-      // bracket: h(qs0) >= 0, and h(qs0 - 4 V/K) <= 0 since a flange's L/V stays below
-      // tan(75.96 deg) = 4
-      double a = qs0 - 4.0 * load[s] / k_rail, b = qs0;
-      double hb = res[s].flange_lateral / k_rail;
-      evaluate_side(law, s, sg * a, load[s], kin, res[s]);
-      double ha = a - qs0 + res[s].flange_lateral / k_rail;
-      double x = a;
-      for (int it = 0; it < 60 && ha < 0.0 && hb > 0.0; ++it) {
-        x = (a * hb - b * ha) / (hb - ha);
-        evaluate_side(law, s, sg * x, load[s], kin, res[s]);
-        const double hx = x - qs0 + res[s].flange_lateral / k_rail;
-        if (std::fabs(hx) < 1e-10 || b - a < 1e-12) break;
-        if (hx > 0.0) {
-          b = x;
-          hb = hx;
-          ha *= 0.5;  // Illinois
-        } else {
-          a = x;
-          ha = hx;
-          hb *= 0.5;
-        }
+    if (!(k_rail > 0.0 && r.flange_lateral > 0.0 && load[s] > 0.0)) return false;
+    // bracket: h(qs0) >= 0, and h(qs0 - 4 V/K) <= 0 since a flange's L/V stays below
+    // tan(75.96 deg) = 4
+    double a = qs0 - 4.0 * load[s] / k_rail, b = qs0;
+    double hb = r.flange_lateral / k_rail;
+    evaluate_side(law, s, sg * a, load[s], k, r);
+    double ha = a - qs0 + r.flange_lateral / k_rail;
+    double x = a;
+    for (int it = 0; it < 60 && ha < 0.0 && hb > 0.0; ++it) {
+      x = (a * hb - b * ha) / (hb - ha);
+      evaluate_side(law, s, sg * x, load[s], k, r);
+      const double hx = x - qs0 + r.flange_lateral / k_rail;
+      if (std::fabs(hx) < 1e-10 || b - a < 1e-12) break;
+      if (hx > 0.0) {
+        b = x;
+        hb = hx;
+        ha *= 0.5;  // Illinois
+      } else {
+        a = x;
+        ha = hx;
+        hb *= 0.5;
       }
     }
+    return true;
+  };
+  SideResult res[2];
+  bool gave = false;
+  for (int s = 0; s < 2; ++s) gave = solve_side(s, kin, res[s]) || gave;
+  if (gave) {
+    // a rail gave way: the contacts moved from the rigid positions omega was taken at, so
+    // omega once more from the load-weighted radii of the contacts found (one correction, no
+    // iteration: the result stays a continuous function of the state), and both sides again
+    double rb[2];
+    for (int s = 0; s < 2; ++s) {
+      const ContactPoint* p = res[s].row.point[s];
+      const double sum = res[s].normal[0] + res[s].normal[1];
+      rb[s] = sum > 0.0 ? (res[s].normal[0] * p[0].radius + res[s].normal[1] * p[1].radius) / sum : rbar[s];
+    }
+    const Kinematics kin2{2.0 / (rb[0] + rb[1]), kin.y_dot_over_v, kin.psi, kin.psi_dot_over_v};
+    for (int s = 0; s < 2; ++s) solve_side(s, kin2, res[s]);
   }
 
   wheelrail::WheelsetForces out;

@@ -27,9 +27,23 @@
 ///   t); the axle yaw moment on the rails: sum Y_i F_x,i (F_x on the wheel).
 ///
 /// Rail compliance: each flanged rail deflects outward by F_flange/K (rail_lateral_stiffness),
-/// F_flange the flange slot's lateral force, found per side by regula falsi; the table is
-/// looked up at the deflected shift. Past the table's end (the rigid climb limit) the lookup
-/// holds the last row: the flange force stops growing, like the approximate law's cap.
+/// F_flange the flange slot's lateral force, found per side by regula falsi on
+/// h(q) = q - q0 + F_flange(q)/K; the table is looked up at the deflected shift. Past the
+/// table's end (the rigid climb limit) the lookup holds the last row: the flange force stops
+/// growing, like the approximate law's cap. Where a rail gave way, omega is taken once more
+/// from the contacts found (the rigid positions' radii are those of a wheel further up its
+/// flange) and both sides solved again: one correction, not iterated, so the forces stay a
+/// continuous function of the state.
+///
+/// Continuity: the axle shift y maps to the table's rail-level shift yc through the table's
+/// map except on its last sliver before the turning point (y_turn, where the flange steeper
+/// than atan(2B/r0) takes the contact), which the law bridges with the rows' exact inverse;
+/// the law is then continuous in y and in the wheel loads through the two-point band and the
+/// compliance ramp (tested). One step remains where h(q) is not monotone: once the tread has
+/// unloaded (the wheel on its flange alone) F_flange falls as the wheel climbs, and where it
+/// falls faster than K the equilibrium of the rail's spring and the flange snaps further up the
+/// flange (a limit point, the onset of climb: about 1,000 lb at psi = -0.02 rad, y = 0.4155 in,
+/// L/V 2.1 on AAR-1B/136RE; docs/contact.md, limits).
 ///
 /// Gauge: the table is built at one gauge; the state's semi_clearance relative to
 /// `nominal_semi_clearance_in` moves each rail outward by the difference d (half the gauge
@@ -37,6 +51,7 @@
 /// right). overlap_left = y - d - y_f, overlap_right = -y - d - y_f with y_f the table's
 /// flange_contact_y (the shift at which the flange slot first takes the contact).
 
+#include <cstddef>
 #include <limits>
 #include <memory>
 
@@ -77,6 +92,11 @@ struct ProfileLaw {
   std::shared_ptr<const ContactTable> table;
   ProfileLawParams params;
   double shear_modulus = 0;  ///< G of the table's material, lb/in^2
+  /// The table's rows [map_row_begin, map_row_end] (axle_y increasing) whose inverse the law
+  /// uses for axle shifts |y| in [map_exact_from, map_exact_to]: the sliver between the
+  /// table's last map node and its turning point (wheelset_forces' rail-level shift).
+  double map_exact_from = 0, map_exact_to = 0;
+  std::size_t map_row_begin = 0, map_row_end = 0;
 };
 
 /// Validates the parameters and wraps the table (InputError if it is null).
