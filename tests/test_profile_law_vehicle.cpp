@@ -192,8 +192,9 @@ TEST_CASE("profile law in the vehicle: model::jacobian agrees with differences o
 }
 
 TEST_CASE("profile law in the vehicle: the sample runs end to end", "[profile_law]") {
-  // the adaptive step (dt_s = 0): at the sample's fixed 0.5 ms reduced-newton's Newton iteration
-  // fails where the law steps in the flange band (docs/contact.md, limits)
+  // the adaptive step (dt_s = 0), the cheaper one here (the sample's fixed 0.5 ms step runs too
+  // since the law is continuous through the flange band, but costs 9 s CPU for these two rail
+  // lengths; docs/contact.md)
   const Scenario s = with_law({"track.perturbed_rail_lengths=2", "dt_s=0"});
   const RunResult r = run_scenario(s, {});
   CHECK(r.final_state.allFinite());
