@@ -81,31 +81,22 @@ void Recorder::observe(const integrate::Sample& s) {
   // rows every output_interval_s of time, or every output_interval_ft of track
   const double at = options_.output_interval_ft > 0.0 ? at_ft : s.time;
   if ((csv_ || rows_) && at >= next_row_ - 1e-9) {
-    if (csv_) write_row(s, at_ft);
-    if (rows_) {
-      row_values_.assign({s.time, at_ft});
-      if (options_.channels.empty()) row_values_.insert(row_values_.end(), channels_.begin(), channels_.end());
-      for (int k : options_.channels) row_values_.push_back(channels_[static_cast<std::size_t>(k)]);
-      rows_(row_values_);
-    }
+    // the row's values, selected once for both sinks
+    row_values_.assign({s.time, at_ft});
+    if (options_.channels.empty()) row_values_.insert(row_values_.end(), channels_.begin(), channels_.end());
+    for (int k : options_.channels) row_values_.push_back(channels_[static_cast<std::size_t>(k)]);
+    if (csv_) write_row();
+    if (rows_) rows_(row_values_);
     const double step = options_.output_interval_ft > 0.0 ? options_.output_interval_ft : options_.output_interval_s;
     next_row_ = next_row_ + step > at ? next_row_ + step : at + step;
   }
 }
 
-void Recorder::write_row(const integrate::Sample& s, double at_ft) {
+void Recorder::write_row() {
   row_.clear();
-  append_number(row_, s.time, options_.precision);
-  row_ += ',';
-  append_number(row_, at_ft, options_.precision);
-  if (options_.channels.empty())
-    for (double x : channels_) {
-      row_ += ',';
-      append_number(row_, x, options_.precision);
-    }
-  for (int k : options_.channels) {
-    row_ += ',';
-    append_number(row_, channels_[static_cast<std::size_t>(k)], options_.precision);
+  for (std::size_t k = 0; k < row_values_.size(); ++k) {
+    if (k > 0) row_ += ',';
+    append_number(row_, row_values_[k], options_.precision);
   }
   row_ += '\n';
   csv_->stream() << row_;

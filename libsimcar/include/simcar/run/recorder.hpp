@@ -46,7 +46,7 @@ class Recorder {
   const model::State& last_state() const { return last_state_; }
 
  private:
-  void write_row(const integrate::Sample& s, double at_ft);
+  void write_row();  // row_values_ as a line of timeseries.csv
   const model::Model& m_;
   RecorderOptions options_;
   io::AtomicFile* csv_;
