@@ -291,6 +291,19 @@ ContactTable::ContactTable(ContactSetup setup, std::vector<ContactRow> rows, dou
     map_[i] = rows_[k].y + w * (rows_[k + 1].y - rows_[k].y);
     map_[2 * na - i] = -map_[i];
   }
+  // Between the grid's last node (na step) and the turning point the grid would extrapolate its
+  // last cell, and yc would jump at the turning point (0.00023 in on AAR-1B/136RE at y = 0.34005
+  // in, where the 75 deg flange takes the contact: a 1,570 lb step of the rigid law). That
+  // sliver is bridged by the exact inverse of the rows' y = yc - r0 sin(roll), which meets the
+  // grid's node and the turning point's row: the map is continuous (rail_level_shift).
+  const double last_node = static_cast<double>(na) * step;
+  std::size_t b = mid;
+  while (b + 1 < turn && rows_[b + 1].axle_y <= last_node) ++b;
+  if (b + 1 <= turn && rows_[turn].axle_y > last_node && rows_[b].axle_y <= last_node) {
+    sliver_from_ = last_node;
+    sliver_row_begin_ = b;
+    sliver_row_end_ = turn;
+  }
   // first shift >= 0 at which the left flange slot takes the contact: gap_F - gap_T crosses 0
   for (std::size_t j = 0; j < rows_.size(); ++j) {
     if (rows_[j].y < 0.0) continue;
@@ -356,6 +369,13 @@ double ContactTable::rail_level_shift(double axle_y, double* slope) const {
   if (ay >= turn_axle_y_) {
     yc = ay + turn_offset_;
     dyc = 1.0;
+  } else if (ay > sliver_from_) {  // the last sliver before the turning point, by the rows
+    std::size_t k = sliver_row_begin_;
+    while (k + 1 < sliver_row_end_ && rows_[k + 1].axle_y <= ay) ++k;
+    const ContactRow& a = rows_[k];
+    const ContactRow& b = rows_[k + 1];
+    dyc = (b.y - a.y) / (b.axle_y - a.axle_y);
+    yc = a.y + (ay - a.axle_y) * dyc;
   } else {
     const double na = static_cast<double>(map_.size() / 2);
     const double t = ay / map_step_ + na;

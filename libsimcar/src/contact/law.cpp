@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "simcar/core/error.hpp"
 
@@ -30,51 +29,10 @@ ProfileLaw make_profile_law(std::shared_ptr<const ContactTable> table, const Pro
   law.table = std::move(table);
   law.params = params;
   law.shear_modulus = law.table->setup().material.shear_modulus();
-  // The table maps the axle's shift y to its rail-level shift yc by a grid of nodes every row
-  // step in y up to the last node before the turning point (geometry.hpp), and from the turning
-  // point on by yc = y + offset; between that last node and the turning point it extrapolates
-  // the last cell, so yc jumps at the turning point (0.00023 in on AAR-1B/136RE at y = 0.34005
-  // in, where the 75 deg flange takes the contact: a 1,570 lb step of the rigid law). The law
-  // bridges that sliver with the exact inverse of the rows' y = yc - r0 sin(roll), which meets
-  // the grid's node and the turning point's row: continuous. Same search as the table's.
-  const std::vector<ContactRow>& rows = law.table->rows();
-  const std::size_t mid = rows.size() / 2;
-  std::size_t turn = rows.size() - 1;
-  for (std::size_t j = mid + 1; j < rows.size(); ++j)
-    if (!(rows[j].axle_y > rows[j - 1].axle_y)) {
-      turn = j - 1;
-      break;
-    }
-  const double step = rows[1].y - rows[0].y;
-  const double last_node = std::floor(rows[turn].axle_y / step) * step;
-  std::size_t k = mid;
-  while (k + 1 < turn && rows[k + 1].axle_y <= last_node) ++k;
-  if (k + 1 <= turn && rows[turn].axle_y > last_node && rows[k].axle_y <= last_node) {
-    law.map_exact_from = last_node;
-    law.map_exact_to = rows[turn].axle_y;
-    law.map_row_begin = k;
-    law.map_row_end = turn;
-  }
   return law;
 }
 
 namespace {
-
-// The rail-level shift yc of axle shift y (and dyc/dy): the table's map, with its last sliver
-// before the turning point bridged exactly (make_profile_law).
-double rail_level_shift(const ProfileLaw& law, double y, double* slope) {
-  const double ay = std::fabs(y);
-  if (!(ay > law.map_exact_from && ay < law.map_exact_to)) return law.table->rail_level_shift(y, slope);
-  const std::vector<ContactRow>& rows = law.table->rows();
-  std::size_t k = law.map_row_begin;
-  while (k + 1 < law.map_row_end && rows[k + 1].axle_y <= ay) ++k;
-  const ContactRow& a = rows[k];
-  const ContactRow& b = rows[k + 1];
-  const double dyc = (b.y - a.y) / (b.axle_y - a.axle_y);
-  if (slope) *slope = dyc;
-  const double yc = a.y + (ay - a.axle_y) * dyc;
-  return y < 0.0 ? -yc : yc;
-}
 
 // Elastic split of a wheel's vertical load V over its two slots (law.hpp): both see the
 // vertical approach D; N_k = K_k (D - g_k)^(3/2), K_k = (cos(angle_k)/approach_k)^(3/2) (Hertz,
@@ -167,7 +125,7 @@ struct SideResult {
 };
 
 void evaluate_side(const ProfileLaw& law, int side, double q, double load, const Kinematics& kin0, SideResult& r) {
-  law.table->lookup(rail_level_shift(law, q, nullptr), r.row);
+  law.table->lookup(law.table->rail_level_shift(q), r.row);
   // dyc/dy, the rail-level rate of the lateral creepage: the map is piecewise linear, its slope
   // steps at every node (from 1.8 to 6.8 to 1.0 within 0.0001 in where the flange takes the
   // contact on AAR-1B/136RE), and a step in it is a step in the lateral creep force at any
@@ -175,7 +133,7 @@ void evaluate_side(const ProfileLaw& law, int side, double q, double load, const
   // derivative to first order; on the treads, where the map is nearly straight, it hardly
   // differs)
   const double dq = law.table->rows()[1].y - law.table->rows()[0].y;
-  const double slope = (rail_level_shift(law, q + dq, nullptr) - rail_level_shift(law, q - dq, nullptr)) / (2.0 * dq);
+  const double slope = (law.table->rail_level_shift(q + dq) - law.table->rail_level_shift(q - dq)) / (2.0 * dq);
   Kinematics kin = kin0;
   kin.y_dot_over_v *= std::min(slope, 20.0);  // the rail-level rate, capped at the turning point
   const ContactPoint* p = r.row.point[side];
@@ -219,7 +177,7 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
   double rbar[2];
   ContactRow rows0[2];
   for (int s = 0; s < 2; ++s) {
-    table.lookup(rail_level_shift(law, q0[s], nullptr), rows0[s]);
+    table.lookup(table.rail_level_shift(q0[s]), rows0[s]);
     const ContactPoint* p = rows0[s].point[s];
     const double tau[2] = {0.0, 0.0};
     double n[2];

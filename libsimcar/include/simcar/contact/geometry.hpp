@@ -37,6 +37,7 @@
 /// field side (the gauge-side slope: the normal force pushes the wheel toward the track centre).
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -134,6 +135,10 @@ class ContactTable {
   double flange_contact_y_;
   double turn_axle_y_ = 0, turn_offset_ = 0, map_step_ = 1;
   std::vector<double> map_;  // yc at axle shifts -na..na map_step_
+  // axle shifts |y| in (sliver_from_, turn_axle_y_) map by the rows [begin, end] (the sliver
+  // past the grid's last node); infinite: no sliver
+  double sliver_from_ = std::numeric_limits<double>::infinity();
+  std::size_t sliver_row_begin_ = 0, sliver_row_end_ = 0;
   std::string wheel_source_, rail_source_;
 };
 

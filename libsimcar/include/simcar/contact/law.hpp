@@ -92,11 +92,6 @@ struct ProfileLaw {
   std::shared_ptr<const ContactTable> table;
   ProfileLawParams params;
   double shear_modulus = 0;  ///< G of the table's material, lb/in^2
-  /// The table's rows [map_row_begin, map_row_end] (axle_y increasing) whose inverse the law
-  /// uses for axle shifts |y| in [map_exact_from, map_exact_to]: the sliver between the
-  /// table's last map node and its turning point (wheelset_forces' rail-level shift).
-  double map_exact_from = 0, map_exact_to = 0;
-  std::size_t map_row_begin = 0, map_row_end = 0;
 };
 
 /// Validates the parameters and wraps the table (InputError if it is null).
