@@ -238,33 +238,14 @@ void BM_Speed(benchmark::State& state, const char* integrator) {
   s.track.curve_deg = 3.0;
   whole_run(state, at_matched(s, integrator));
 }
-BENCHMARK_CAPTURE(BM_Speed, default, "default")
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(15)
-    ->Arg(25)
-    ->Arg(40)
-    ->Arg(60)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK_CAPTURE(BM_Speed, reduced_newton, "reduced-newton")
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(15)
-    ->Arg(25)
-    ->Arg(40)
-    ->Arg(60)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK_CAPTURE(BM_Speed, full, "full")
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(15)
-    ->Arg(25)
-    ->Arg(40)
-    ->Arg(60)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+// the speeds of the table in docs/performance.md, one whole run each
+void speeds(benchmark::internal::Benchmark* b) {
+  for (int mph : {5, 10, 15, 25, 40, 60}) b->Arg(mph);
+  b->Unit(benchmark::kMillisecond)->Iterations(1);
+}
+BENCHMARK_CAPTURE(BM_Speed, default, "default")->Apply(speeds);
+BENCHMARK_CAPTURE(BM_Speed, reduced_newton, "reduced-newton")->Apply(speeds);
+BENCHMARK_CAPTURE(BM_Speed, full, "full")->Apply(speeds);
 
 // a batch of report-like runs (outer-rail cusps, Table 5.2-2 style) on 1 and 2 threads
 void BM_BatchThroughput(benchmark::State& state) {
