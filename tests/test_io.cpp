@@ -198,7 +198,19 @@ TEST_CASE("a study interrupted and resumed gives the same tables as one run stra
     return s.str();
   };
   const fs::path straight = base / "straight", resumed = base / "resumed";
-  CHECK(simcar::run_study(st, base.string(), straight.string(), 2) == 1);  // the diverging run fails
+  {  // the diverging run fails, and the outcome names it with its message
+    simcar::StudyOptions so;
+    so.jobs = 2;
+    const simcar::StudyOutcome o = simcar::run_study(st, base.string(), straight.string(), so);
+    CHECK(o.failed == 1);
+    REQUIRE(o.failures.size() == 1);
+    CHECK(o.failures[0].rfind("runs/bad: ", 0) == 0);
+    CHECK(o.failures[0].find("diverged") != std::string::npos);
+    // every other run loaded and ran: none is a failed row (make_plan sets each run's "loaded"
+    // from two threads at once, so the flags must not share a byte)
+    for (const char* id : {"g_3_57.5", "g_3_58.0", "g_8_57.5", "g_8_58.0"})
+      CHECK(fs::exists(straight / "runs" / id / "summary.json"));
+  }
   // the interrupted study: two runs finished, one left a partial file, no limit, no tables
   CHECK(simcar::run_study(st, base.string(), resumed.string(), 1) == 1);
   REQUIRE(fs::remove(resumed / "runs" / "g_3_57.5" / "summary.json"));

@@ -77,6 +77,7 @@ int study(const StudyArgs& a) {
     }
   }();
   line.finish();
+  for (const std::string& f : o.failures) std::fprintf(stderr, "  failed: %s\n", f.c_str());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (so.resume)
     std::printf(

@@ -596,7 +596,10 @@ double limit_probes(const LimitSearch& l) {
 // everything a study's parts, merge and resume need to know of its items, computed once
 struct Plan {
   std::vector<BatchItem> runs;
-  std::vector<bool> loaded;
+  // one byte per run, not std::vector<bool>: make_plan's threads set neighbouring runs at once,
+  // and vector<bool>'s packed bits would race (a run could lose its "loaded", and fail with
+  // an empty message)
+  std::vector<unsigned char> loaded;
   std::vector<std::string> load_errors;
   std::vector<std::string> run_hash, limit_hash, sweep_hash;  ///< "" when the scenario does not load
   std::vector<double> costs;                                  ///< runs, limits, sweeps
@@ -851,9 +854,18 @@ std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, co
   return {csv.str(), jr};
 }
 
+// a failed run's or limit search's line of StudyOutcome::failures (nothing for one that did not fail)
+void note_failure(const char* kind, const json& row, std::vector<std::string>& failures) {
+  const bool failed = row.contains("status") ? row.at("status") == "failed" : row.contains("error");
+  if (!failed) return;
+  const std::string error = row.value("error", "");
+  failures.push_back(std::string(kind) + "/" + row.at("id").get<std::string>() + ": " +
+                     (error.empty() ? "(no message)" : error));
+}
+
 // results.csv, results.json and every limit.json from the rows; returns the failed runs and
-// limit searches
-int write_tables(const Study& study, const std::string& out_dir, const std::vector<std::string>& run_csv,
+// limit searches (StudyOutcome::failures)
+std::vector<std::string> write_tables(const Study& study, const std::string& out_dir, const std::vector<std::string>& run_csv,
                  const std::vector<json>& run_rows, const std::vector<json>& limit_rows,
                  const std::vector<json>& sweep_rows) {
   const output::MeasureTracker names;
@@ -865,16 +877,16 @@ int write_tables(const Study& study, const std::string& out_dir, const std::vect
   for (const auto& m : names.measures())
     csv << ',' << measure_column(m) << ',' << m.name << "_crossed," << m.name << "_at_ft";
   csv << ",derailed_at_ft,error\n";
-  int failed = 0;
+  std::vector<std::string> failed;
   json runs = json::array();
   for (std::size_t i = 0; i < run_rows.size(); ++i) {
     csv << run_csv[i];
-    failed += run_rows[i].at("status") == "failed";
+    note_failure("runs", run_rows[i], failed);
     runs.push_back(run_rows[i]);
   }
   json jl = json::array();
   for (std::size_t i = 0; i < limit_rows.size(); ++i) {
-    failed += limit_rows[i].contains("error");
+    note_failure("limits", limit_rows[i], failed);
     const fs::path dir = fs::path(out_dir) / "limits" / study.limits[i].id;
     fs::create_directories(dir);
     io::write_file_whole((dir / "limit.json").string(), limit_rows[i].dump(2) + "\n");
@@ -978,7 +990,8 @@ StudyOutcome merge_parts(const Study& study, const std::string& study_dir, const
   for (std::size_t i = 0; i < nw; ++i)
     sweep_rows[i] = need("sweeps", study.sweeps[i].id, p.sweep_hash[i], part[n + nl + i]).at("row");
   StudyOutcome o;
-  o.failed = write_tables(study, out_dir, run_csv, run_rows, limit_rows, sweep_rows);
+  o.failures = write_tables(study, out_dir, run_csv, run_rows, limit_rows, sweep_rows);
+  o.failed = static_cast<int>(o.failures.size());
   o.runs = o.runs_reused = static_cast<int>(n);
   o.limits = o.limits_reused = static_cast<int>(nl);
   o.sweeps = o.sweeps_reused = static_cast<int>(nw);
@@ -1143,8 +1156,9 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
 
   if (opt.shards > 0) {  // a part: its manifest, written last, says it is complete
     for (std::size_t i = 0; i < n; ++i)
-      if (mine(i)) o.failed += run_rows[i].at("status") == "failed";
-    for (std::size_t i : my_limits) o.failed += limit_rows[i].contains("error");
+      if (mine(i)) note_failure("runs", run_rows[i], o.failures);
+    for (std::size_t i : my_limits) note_failure("limits", limit_rows[i], o.failures);
+    o.failed = static_cast<int>(o.failures.size());
     const json m = {{"study", study.name},        {"study_sha256", hash_of_study(study, study_dir, p)},
                     {"simcar", version_string()}, {"shard", opt.shard},
                     {"shards", opt.shards},       {"complete", true},
@@ -1152,7 +1166,8 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     io::write_file_whole(manifest_path(out_dir, opt.shard).string(), m.dump(1) + "\n");
     return o;
   }
-  o.failed = write_tables(study, out_dir, run_csv, run_rows, limit_rows, sweep_rows);
+  o.failures = write_tables(study, out_dir, run_csv, run_rows, limit_rows, sweep_rows);
+  o.failed = static_cast<int>(o.failures.size());
   return o;
 }
 

@@ -144,6 +144,9 @@ struct StudyOptions {
 /// for a part, of the part), and how many of each kind it read back instead of running.
 struct StudyOutcome {
   int failed = 0;
+  /// each failed run and limit search of this process's items, as "runs/ID: message" or
+  /// "limits/ID: message" (failed == failures.size())
+  std::vector<std::string> failures;
   int runs = 0, runs_reused = 0;
   int limits = 0, limits_reused = 0;
   int sweeps = 0, sweeps_reused = 0;
