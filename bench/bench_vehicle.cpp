@@ -212,9 +212,8 @@ BENCHMARK(BM_SampleRunAdaptive)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // the adaptive run with the profile-based wheel/rail law (wheel_rail.law = profile, the shipped
 // AAR-1B new wheel on 132RE rail; docs/contact.md), the contact table built in every run, beside
-// BM_SampleRunAdaptive (the approximate law, the same settings). At the fixed 0.5 ms of
-// BM_SampleRunDefault the profile law's run fails (docs/contact.md, limits), so it is timed
-// at the adaptive step only.
+// BM_SampleRunAdaptive (the approximate law, the same settings); timed at the adaptive step
+// only (it also runs at the fixed step since the law's continuity fix, docs/contact.md).
 void BM_SampleRunAdaptiveProfileLaw(benchmark::State& state) {
   simcar::Scenario s = sample();
   s.dt_s = 0.0;

@@ -189,41 +189,78 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
   const double inv_v = 1.0 / w.speed;
   const Kinematics kin{2.0 / (rbar[0] + rbar[1]), w.y_dot * inv_v, w.psi, w.psi_dot * inv_v};
 
-  // the flanged rail gives way laterally: its table shift is q = q0 - F_flange(q)/K, by
-  // regula falsi on h(q) = q - q0 + F_flange(q)/K (h(q0) >= 0, h(q0 - 4V/K) <= 0)
-  auto solve_side = [&](int s, const Kinematics& k, SideResult& r) {
+  // the flanged rail gives way laterally: its table shift is q = q0 - F_flange(q)/K, the root
+  // of h(q) = q - q0 + F_flange(q)/K in the side's own shift (+ toward its rail). Where the
+  // flange force does not fall as the wheel moves toward its rail, h' >= 1 and the root lies
+  // between any x and x - h(x): from a start x (q0; or, on the second pass, the root found on
+  // the first) that bracket is tight, and regula falsi (Anderson-Bjorck) closes it in about 5
+  // evaluations (24 by the wide bracket and an Illinois step on every iterate, before). Where
+  // the flange force falls (the limit point of the quasi-static rail, docs/contact.md), the
+  // bracket [q0 - 4 V/K, q0] holds the root instead, since a flange's L/V stays below
+  // tan(75.96 deg) = 4. Returns the root (the side's own shift); NaN when the rail does not
+  // give way. `r` is left at the root.
+  auto solve_side = [&](int s, const Kinematics& k, SideResult& r, double start) {
     const double sg = s == left ? 1.0 : -1.0;  // the side's outward direction in y
     const double qs0 = sg * q0[s];             // the side's own shift, + toward its rail
-    evaluate_side(law, s, q0[s], load[s], k, r);
     const double k_rail = prm.rail_lateral_stiffness;
-    if (!(k_rail > 0.0 && r.flange_lateral > 0.0 && load[s] > 0.0)) return false;
-    // bracket: h(qs0) >= 0, and h(qs0 - 4 V/K) <= 0 since a flange's L/V stays below
-    // tan(75.96 deg) = 4
-    double a = qs0 - 4.0 * load[s] / k_rail, b = qs0;
-    double hb = r.flange_lateral / k_rail;
-    evaluate_side(law, s, sg * a, load[s], k, r);
-    double ha = a - qs0 + r.flange_lateral / k_rail;
-    double x = a;
+    evaluate_side(law, s, q0[s], load[s], k, r);
+    if (!(k_rail > 0.0 && r.flange_lateral > 0.0 && load[s] > 0.0)) return std::nan("");
+    double at = qs0;  // where r was evaluated last
+    const auto h = [&](double x) {
+      evaluate_side(law, s, sg * x, load[s], k, r);
+      at = x;
+      return x - qs0 + r.flange_lateral / k_rail;
+    };
+    const double x0 = std::isfinite(start) ? std::min(start, qs0) : qs0;
+    const double h0 = x0 == qs0 ? r.flange_lateral / k_rail : h(x0);
+    const double x1 = x0 - h0, h1 = h(x1);
+    double a = x1, ha = h1, b = x0, hb = h0;  // h(a) <= 0 <= h(b)
+    if (h0 < 0.0) {
+      a = x0, ha = h0, b = x1, hb = h1;
+    }
+    if (!(ha <= 0.0 && hb >= 0.0)) {  // a falling flange force: the wide bracket
+      b = qs0;
+      hb = h(b);
+      a = qs0 - 4.0 * load[s] / k_rail;
+      ha = h(a);
+    }
+    double x = hb == 0.0 ? b : a;
+    int replaced = 0;  // the end the last iterate replaced: +1 b, -1 a
     for (int it = 0; it < 60 && ha < 0.0 && hb > 0.0; ++it) {
       x = (a * hb - b * ha) / (hb - ha);
-      evaluate_side(law, s, sg * x, load[s], k, r);
-      const double hx = x - qs0 + r.flange_lateral / k_rail;
+      const double hx = h(x);
       if (std::fabs(hx) < 1e-10 || b - a < 1e-12) break;
+      // Anderson-Bjorck: when the same end is replaced twice running, the end kept has its
+      // value scaled by 1 - hx/h(end replaced) (by 1/2 where that is not positive), so that
+      // the kept end moves too
       if (hx > 0.0) {
+        if (replaced == +1) {
+          const double m = 1.0 - hx / hb;
+          ha *= m > 0.0 ? m : 0.5;
+        }
         b = x;
         hb = hx;
-        ha *= 0.5;  // Illinois
+        replaced = +1;
       } else {
+        if (replaced == -1) {
+          const double m = 1.0 - hx / ha;
+          hb *= m > 0.0 ? m : 0.5;
+        }
         a = x;
         ha = hx;
-        hb *= 0.5;
+        replaced = -1;
       }
     }
-    return true;
+    if (at != x) h(x);
+    return x;
   };
   SideResult res[2];
+  double root[2];
   bool gave = false;
-  for (int s = 0; s < 2; ++s) gave = solve_side(s, kin, res[s]) || gave;
+  for (int s = 0; s < 2; ++s) {
+    root[s] = solve_side(s, kin, res[s], std::nan(""));
+    gave = gave || std::isfinite(root[s]);
+  }
   if (gave) {
     // a rail gave way: the contacts moved from the rigid positions omega was taken at, so
     // omega once more from the load-weighted radii of the contacts found (one correction, no
@@ -235,7 +272,7 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
       rb[s] = sum > 0.0 ? (res[s].normal[0] * p[0].radius + res[s].normal[1] * p[1].radius) / sum : rbar[s];
     }
     const Kinematics kin2{2.0 / (rb[0] + rb[1]), kin.y_dot_over_v, kin.psi, kin.psi_dot_over_v};
-    for (int s = 0; s < 2; ++s) solve_side(s, kin2, res[s]);
+    for (int s = 0; s < 2; ++s) solve_side(s, kin2, res[s], root[s]);
   }
 
   wheelrail::WheelsetForces out;
