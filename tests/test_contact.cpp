@@ -462,3 +462,27 @@ TEST_CASE("profile law parameters are checked", "[contact][law]") {
   CHECK_THROWS_WITH(make_profile_law(aar_on_136(), p), Catch::Matchers::Contains("profile_law.friction"));
   CHECK_THROWS_AS(make_profile_law(nullptr, ProfileLawParams{}), InputError);
 }
+
+TEST_CASE("profile law: the flanged rail gives way until its deflection balances the flange force", "[contact][law]") {
+  // q = q0 - F_flange/K (law.cpp, solve_side): the contact row the law ends on is the rigid
+  // table's at the axle shift q (its rail-level shift; past the flange's turning point a row's
+  // own axle_y is not the axle's shift, docs/contact.md). The solve stops at |h| < 1e-10 in,
+  // and the map's slope is at most about 20 there: 1e-8 in
+  const ProfileLaw law = aar_law();
+  const double yf = law.table->flange_contact_y(), k = law.params.rail_lateral_stiffness;
+  int flanged = 0;
+  for (double y = yf + 0.001; y < yf + 0.08; y += 0.0037)
+    for (double psi : {-0.008, 0.0, 0.01}) {
+      wheelrail::WheelsetState w = state(y, psi);
+      w.y_dot = 0.7;
+      ContactDetail d;
+      const wheelrail::WheelsetForces f = wheelset_forces(law, w, &d);
+      if (!(f.flange_left > 0.0)) continue;
+      ++flanged;
+      INFO("y = " << y << ", psi = " << psi << ", flange force " << f.flange_left);
+      CHECK(d.row_left.y == Approx(law.table->rail_level_shift(y - f.flange_left / k)).margin(1e-8));
+      // the right wheel is on its tread: its rail does not give, its row is the rigid one
+      CHECK(d.row_right.y == Approx(law.table->rail_level_shift(y)).margin(1e-12));
+    }
+  CHECK(flanged > 40);
+}
