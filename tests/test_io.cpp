@@ -178,6 +178,41 @@ TEST_CASE("a limit search brackets the critical value by bisection", "[io]") {
   CHECK(none.note.find("not crossed at both ends") != std::string::npos);
 }
 
+TEST_CASE("a limit probe that fails after its measure was crossed counts as crossed, and says so", "[io]") {
+  // reduced-lagged at 5 ms diverges at 94 ft (body bending past the model's range), after its
+  // wheel drop with rail deflection went below 0 and without its roll ever passing 5 deg
+  const std::vector<std::pair<std::string, std::string>> set = {{"integrator", "\"reduced-lagged\""},
+                                                                {"track.perturbed_rail_lengths", "2"}};
+  try {
+    simcar::run_scenario(simcar::load_scenario("", {"integrator=\"reduced-lagged\"", "dt_s=0.005",
+                                                    "track.perturbed_rail_lengths=2"}),
+                         {});
+    FAIL("the run at 5 ms did not fail");
+  } catch (const simcar::RunFailed& f) {  // what the run saw before it failed
+    CHECK(std::string(f.what()).find("diverged") != std::string::npos);
+    CHECK(f.partial.measures[static_cast<std::size_t>(simcar::measure_index("wheel_drop_with_rail_deflection"))].crossed);
+    CHECK_FALSE(f.partial.measures[static_cast<std::size_t>(simcar::measure_index("roll_exceeds_5deg"))].crossed);
+    CHECK(f.partial.peak(simcar::output::Channel::axle1_left_lateral_force_lbf).max > 0.0);
+  }
+  simcar::LimitSearch s;
+  s.vary = "dt_s";
+  s.from = 0.0005;
+  s.to = 0.005;
+  s.tol = 0.002;
+  s.set = set;
+  s.measure = "wheel_drop_with_rail_deflection";
+  const simcar::LimitResult r = simcar::find_limit(s);
+  REQUIRE(r.probes.size() >= 2);
+  CHECK(r.probes[1].value == 0.005);
+  CHECK(r.probes[1].crossed);
+  CHECK(r.probes[1].failed_after_crossing.find("diverged") != std::string::npos);
+  CHECK(r.probes[0].failed_after_crossing.empty());
+  CHECK(simcar::limit_json_text(r).find("failed_after_crossing") != std::string::npos);
+  // a failure before the measure was crossed leaves the probe without a verdict: the search fails
+  s.measure = "roll_exceeds_5deg";
+  CHECK_THROWS_AS(simcar::find_limit(s), simcar::RunFailed);
+}
+
 TEST_CASE("a study interrupted and resumed gives the same tables as one run straight through", "[io]") {
   const fs::path base = fs::temp_directory_path() / "simcar_test_resume";
   fs::remove_all(base);

@@ -57,8 +57,12 @@ int limit(const LimitArgs& a) {
   line.clear();
   std::printf("simcar %s: limit of %s for %s\n", version_string(), s.vary.c_str(), s.measure.c_str());
   for (const auto& p : r.probes)
+  {
     std::printf("  %s = %-10g %s = %-10.4g %s\n", s.vary.c_str(), p.value, s.measure.c_str(), p.measure,
                 p.crossed ? "crossed" : "not crossed");
+    if (!p.failed_after_crossing.empty())
+      std::printf("    (crossed, then the run failed: %s)\n", p.failed_after_crossing.c_str());
+  }
   if (r.critical_value)
     std::printf("  critical value: %.4g (bracket %.4g to %.4g)\n", *r.critical_value, r.bracket_low, r.bracket_high);
   else

@@ -57,6 +57,13 @@ Recorder::Recorder(const model::Model& m, const WheelRailParams& wheel_rail, con
 
 void Recorder::observe(const integrate::Sample& s) {
   output::compute_channels(m_, s, channels_);
+  // a sample with a channel not finite ends the run before anything sees it: what the steps
+  // before it saw stays whole (RunFailed::partial)
+  const auto& table = output::channel_table();
+  for (int k = 0; k < output::kChannels; ++k)
+    if (!std::isfinite(channels_[static_cast<std::size_t>(k)]))
+      throw NumericalError("at t = " + detail::format_number(s.time) + " s: channel " +
+                           table[static_cast<std::size_t>(k)].name + " is not finite");
   measures_.observe(s);
   criteria_input_.time_s = s.time;
   criteria_input_.distance_in = s.distance;
@@ -69,14 +76,8 @@ void Recorder::observe(const integrate::Sample& s) {
   criteria_->observe(criteria_input_);
   last_state_ = s.state;
   const double at_ft = units::in_to_ft(s.distance);
-  const auto& table = output::channel_table();
-  for (int k = 0; k < output::kChannels; ++k) {
-    const double v = channels_[static_cast<std::size_t>(k)];
-    if (!std::isfinite(v))
-      throw NumericalError("at t = " + detail::format_number(s.time) + " s: channel " +
-                           table[static_cast<std::size_t>(k)].name + " is not finite");
-    peaks_[static_cast<std::size_t>(k)].observe(v, at_ft);
-  }
+  for (int k = 0; k < output::kChannels; ++k)
+    peaks_[static_cast<std::size_t>(k)].observe(channels_[static_cast<std::size_t>(k)], at_ft);
   if (also_) also_(s, channels_);
   // rows every output_interval_s of time, or every output_interval_ft of track
   const double at = options_.output_interval_ft > 0.0 ? at_ft : s.time;

@@ -203,9 +203,15 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const std::unique_ptr<io::Hdf5Table> h5 = open_hdf5(options);
   Recorder recorder(prepared.model, prepared.wheel_rail, recording, csv.get(), options.observer,
                     h5 ? RowSink([&h5](const std::vector<double>& row) { h5->append(row.data()); }) : RowSink());
-  result.stats = integrate::simulate(prepared.model, course, integrator_settings(s, prepared, options),
-                                     (end - options.start_in) / prepared.speed, steady.x,
-                                     [&](const integrate::Sample& smp) { recorder.observe(smp); });
+  try {
+    result.stats = integrate::simulate(prepared.model, course, integrator_settings(s, prepared, options),
+                                       (end - options.start_in) / prepared.speed, steady.x,
+                                       [&](const integrate::Sample& smp) { recorder.observe(smp); });
+  } catch (const NumericalError& e) {  // what the steps before the failure saw
+    RunResult partial = result;
+    recorder.finish(partial);
+    throw RunFailed(e.what(), std::move(partial));
+  }
   recorder.finish(result);
   result.final_state = recorder.last_state();
   result.peak_axle1_left_force_lbf = result.peak(output::Channel::axle1_left_lateral_force_lbf).max;

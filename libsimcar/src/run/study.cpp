@@ -273,9 +273,18 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir,
   const auto probe = [&](double v) {
     auto set = search.set;
     set.emplace_back(search.vary, num(v));
-    const RunResult r = run_scenario(scenario_of(base_dir, search.scenario_path, set), {});
+    const Scenario s = scenario_of(base_dir, search.scenario_path, set);
+    RunResult r;
+    std::string failure;
+    try {
+      r = run_scenario(s, {});
+    } catch (const RunFailed& f) {  // crossed before it failed: crossed; otherwise the search fails
+      if (!f.partial.measures[static_cast<std::size_t>(mi)].crossed) throw;
+      r = f.partial;
+      failure = f.what();
+    }
     const output::Measure& m = r.measures[static_cast<std::size_t>(mi)];
-    out.probes.push_back({v, m.peak, m.crossed || r.stats.derailment.occurred});
+    out.probes.push_back({v, m.peak, m.crossed || r.stats.derailment.occurred, failure});
     if (on_probe) on_probe(out.probes.back());
     return out.probes.back().crossed;
   };
@@ -298,7 +307,11 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir,
 namespace {
 json limit_json(const LimitResult& r) {
   json probes = json::array();
-  for (const auto& p : r.probes) probes.push_back({{"value", p.value}, {"measure", p.measure}, {"crossed", p.crossed}});
+  for (const auto& p : r.probes) {
+    json probe = {{"value", p.value}, {"measure", p.measure}, {"crossed", p.crossed}};
+    if (!p.failed_after_crossing.empty()) probe["failed_after_crossing"] = p.failed_after_crossing;
+    probes.push_back(probe);
+  }
   json set = json::object();
   for (const auto& [k, v] : r.search.set) set[k] = json::parse(v);
   return {{"id", r.search.id},

@@ -67,9 +67,20 @@ struct RunResult : RunSummary {
   model::State final_state = model::State::Zero();  ///< the state at the end of the run
 };
 
+/// A run that failed numerically part way: `partial` holds what the run saw up to the failure
+/// (its peaks and measures over the steps before it; nothing was written). A measure crossed
+/// before the failure stays crossed, whatever the failure: find_limit counts such a probe as
+/// crossed, and says so.
+class RunFailed : public NumericalError {
+ public:
+  RunFailed(const std::string& what, RunResult seen) : NumericalError(what), partial(std::move(seen)) {}
+  RunResult partial;
+};
+
 /// Runs in stages: prepare (the car, the track, the model), the start state (steady curving,
 /// §5.2.1, or a continuation), integrate with a Recorder seeing every step, then write both
-/// files together. Throws InputError for an invalid scenario, NumericalError when the run fails.
+/// files together. Throws InputError for an invalid scenario, RunFailed (a NumericalError)
+/// when the integration fails.
 RunResult run_scenario(const Scenario& s, const RunOptions& options);
 
 /// The channel indices of a comma-separated list of channel names ("all": every channel);

@@ -98,6 +98,9 @@ struct LimitProbe {
   double value;    ///< the field's value
   double measure;  ///< the measure's value there
   bool crossed;    ///< threshold crossed (or the car derailed)
+  /// The run failed (RunFailed) after its measure was crossed: the failure's message. The
+  /// probe counts as crossed (the steps before the failure crossed it); "" for a whole run.
+  std::string failed_after_crossing;
 };
 struct LimitResult {
   LimitSearch search;
