@@ -38,13 +38,27 @@ namespace {
 // vertical approach D; N_k = K_k (D - g_k)^(3/2), K_k = (cos(angle_k)/approach_k)^(3/2) (Hertz,
 // N = (delta/approach)^(3/2) with the normal approach delta = (D - g) cos(angle)); D from
 // sum N_k e_k = V, e_k = max(cos(angle_k) + s tau_k sin(angle_k), floor).
-void split_load(const ContactPoint* p, double v, const double* tau, double s, double floor, double* n) {
+// A wheel's two slots with the cosine and sine of their contact angles, taken once per lookup
+// (the load split's two passes, the creep forces and the force on the rail all use them).
+struct Slots {
+  const ContactPoint* p;
+  double cos[2], sin[2];
+  explicit Slots(const ContactPoint* points) : p(points) {
+    for (int k = 0; k < 2; ++k) {
+      cos[k] = std::cos(p[k].angle);
+      sin[k] = std::sin(p[k].angle);
+    }
+  }
+};
+
+void split_load(const Slots& sl, double v, const double* tau, double s, double floor, double* n) {
+  const ContactPoint* p = sl.p;
   n[0] = n[1] = 0.0;
   if (!(v > 0.0)) return;
   double c[2], e[2];
   for (int k = 0; k < 2; ++k) {
-    const double ca = std::cos(p[k].angle);
-    e[k] = std::max(ca + s * tau[k] * std::sin(p[k].angle), floor);
+    const double ca = sl.cos[k];
+    e[k] = std::max(ca + s * tau[k] * sl.sin[k], floor);
     const double r = ca / p[k].approach_coef;
     c[k] = r * std::sqrt(r) * e[k];  // sum c_k x^(3/2) = V
   }
@@ -85,9 +99,8 @@ struct Kinematics {
 };
 
 // Creepages and creep force on the wheel (contact frame) of one loaded contact.
-void contact_force(const ProfileLaw& law, const ContactPoint& p, double s, double normal, const Kinematics& k,
-                   double* xi, double* eta, double* spin, double* fx, double* ft) {
-  const double ca = std::cos(p.angle);
+void contact_force(const ProfileLaw& law, const ContactPoint& p, double ca, double s, double normal,
+                   const Kinematics& k, double* xi, double* eta, double* spin, double* fx, double* ft) {
   *xi = 1.0 - k.omega_over_v * p.radius - s * p.lateral * k.psi_dot_over_v;
   *eta = p.lateral_creep_factor * k.y_dot_over_v - k.psi * ca;
   *spin = -s * k.omega_over_v * p.sin_axle_angle + k.psi_dot_over_v * ca;
@@ -136,18 +149,18 @@ void evaluate_side(const ProfileLaw& law, int side, double q, double load, const
   const double slope = (law.table->rail_level_shift(q + dq) - law.table->rail_level_shift(q - dq)) / (2.0 * dq);
   Kinematics kin = kin0;
   kin.y_dot_over_v *= std::min(slope, 20.0);  // the rail-level rate, capped at the turning point
-  const ContactPoint* p = r.row.point[side];
+  const Slots sl(r.row.point[side]);
   const double s = side == left ? 1.0 : -1.0;
   double tau[2] = {0.0, 0.0};
-  split_load(p, load, tau, s, law.params.equilibrium_floor, r.normal);
+  split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal);
   for (int k = 0; k < 2; ++k) {
     if (r.normal[k] <= 0.0) continue;
-    contact_force(law, p[k], s, r.normal[k], kin, &r.xi[k], &r.eta[k], &r.spin[k], &r.fx[k], &r.ft[k]);
+    contact_force(law, sl.p[k], sl.cos[k], s, r.normal[k], kin, &r.xi[k], &r.eta[k], &r.spin[k], &r.fx[k], &r.ft[k]);
     tau[k] = r.ft[k] / r.normal[k];
   }
   // pass 2: the vertical equilibrium with the tangential forces (Nadal's balance), then the
   // creep forces at the corrected normal loads
-  split_load(p, load, tau, s, law.params.equilibrium_floor, r.normal);
+  split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal);
   r.lateral = 0.0;
   r.flange_lateral = 0.0;
   for (int k = 0; k < 2; ++k) {
@@ -155,9 +168,9 @@ void evaluate_side(const ProfileLaw& law, int side, double q, double load, const
       r.fx[k] = r.ft[k] = 0.0;
       continue;
     }
-    contact_force(law, p[k], s, r.normal[k], kin, &r.xi[k], &r.eta[k], &r.spin[k], &r.fx[k], &r.ft[k]);
+    contact_force(law, sl.p[k], sl.cos[k], s, r.normal[k], kin, &r.xi[k], &r.eta[k], &r.spin[k], &r.fx[k], &r.ft[k]);
     // on the rail: -(N n + T t) with n = (-s sin, cos), t = (cos, s sin) in (y, z)
-    const double fl = s * r.normal[k] * std::sin(p[k].angle) - r.ft[k] * std::cos(p[k].angle);
+    const double fl = s * r.normal[k] * sl.sin[k] - r.ft[k] * sl.cos[k];
     r.lateral += fl;
     if (k == flange) r.flange_lateral = std::max(0.0, s * fl);
   }
@@ -181,7 +194,7 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
     const ContactPoint* p = rows0[s].point[s];
     const double tau[2] = {0.0, 0.0};
     double n[2];
-    split_load(p, load[s], tau, s == left ? 1.0 : -1.0, prm.equilibrium_floor, n);
+    split_load(Slots(p), load[s], tau, s == left ? 1.0 : -1.0, prm.equilibrium_floor, n);
     const double sum = n[0] + n[1];
     rbar[s] =
         sum > 0.0 ? (n[0] * p[0].radius + n[1] * p[1].radius) / sum : primary(rows0[s], static_cast<Side>(s)).radius;
