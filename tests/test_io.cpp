@@ -33,9 +33,9 @@ TEST_CASE("the default scenario is the report's sample run", "[io]") {
 }
 
 TEST_CASE("a set option overrides any field by its dotted path", "[io]") {
-  const simcar::Scenario s =
-      simcar::load_scenario("", {"speed_mph=20", "wheel_rail.mu=0.375", "track.curve_direction=left", "track.curve_deg=10",
-                             "track.superelevation_in=2.0", "vehicle.body_mass=600", "integrator=full"});
+  const simcar::Scenario s = simcar::load_scenario(
+      "", {"speed_mph=20", "wheel_rail.mu=0.375", "track.curve_direction=left", "track.curve_deg=10",
+           "track.superelevation_in=2.0", "vehicle.body_mass=600", "integrator=full"});
   CHECK(s.speed_mph == 20.0);
   CHECK(s.wheel_rail.friction == 0.375);
   CHECK(s.track.curve_direction == simcar::track::CurveDirection::left);
@@ -107,7 +107,8 @@ TEST_CASE("a batch gives the same results on 1 and 2 threads, in input order", "
   std::vector<simcar::BatchItem> items;
   for (double curve : {3.0, 8.0, 12.0})
     items.push_back(
-        {simcar::load_scenario("", {"track.perturbed_rail_lengths=2", "track.curve_deg=" + std::to_string(curve)}), {}});
+        {simcar::load_scenario("", {"track.perturbed_rail_lengths=2", "track.curve_deg=" + std::to_string(curve)}),
+         {}});
   items.push_back({simcar::load_scenario("", {"integrator=reduced-lagged", "dt_s=0.005"}), {}});  // diverges
   int calls = 0;
   const auto one = simcar::run_batch(items, 1, [&](int done, int total, int) {
@@ -184,13 +185,14 @@ TEST_CASE("a limit probe that fails after its measure was crossed counts as cros
   const std::vector<std::pair<std::string, std::string>> set = {{"integrator", "\"reduced-lagged\""},
                                                                 {"track.perturbed_rail_lengths", "2"}};
   try {
-    simcar::run_scenario(simcar::load_scenario("", {"integrator=\"reduced-lagged\"", "dt_s=0.005",
-                                                    "track.perturbed_rail_lengths=2"}),
-                         {});
+    simcar::run_scenario(
+        simcar::load_scenario("", {"integrator=\"reduced-lagged\"", "dt_s=0.005", "track.perturbed_rail_lengths=2"}),
+        {});
     FAIL("the run at 5 ms did not fail");
   } catch (const simcar::RunFailed& f) {  // what the run saw before it failed
     CHECK(std::string(f.what()).find("diverged") != std::string::npos);
-    CHECK(f.partial.measures[static_cast<std::size_t>(simcar::measure_index("wheel_drop_with_rail_deflection"))].crossed);
+    CHECK(
+        f.partial.measures[static_cast<std::size_t>(simcar::measure_index("wheel_drop_with_rail_deflection"))].crossed);
     CHECK_FALSE(f.partial.measures[static_cast<std::size_t>(simcar::measure_index("roll_exceeds_5deg"))].crossed);
     CHECK(f.partial.peak(simcar::output::Channel::axle1_left_lateral_force_lbf).max > 0.0);
   }
@@ -300,9 +302,8 @@ TEST_CASE("a sweep runs its range up and then down, each run from the state the 
   sw.id = "s";
   sw.vary = "speed_mph";
   sw.values = {14, 15, 16};
-  sw.set = {{"track.curve_deg", "0"},           {"track.superelevation_in", "0"}, {"track.balance_speed_mph", "null"},
-            {"track.gauge_max_in", "56.5"},     {"track.crosslevel_cusp_in", "1.0"},
-            {"track.perturbed_rail_lengths", "3"}};
+  sw.set = {{"track.curve_deg", "0"},       {"track.superelevation_in", "0"},    {"track.balance_speed_mph", "null"},
+            {"track.gauge_max_in", "56.5"}, {"track.crosslevel_cusp_in", "1.0"}, {"track.perturbed_rail_lengths", "3"}};
   const simcar::SweepResult r = simcar::run_sweep(sw);
   REQUIRE(r.points.size() == 5);  // 14, 15, 16 rising, then 15, 14 falling
   const double expected[5] = {14, 15, 16, 15, 14};
@@ -317,10 +318,10 @@ TEST_CASE("a sweep runs its range up and then down, each run from the state the 
   // differ (here by more than round-off)
   CHECK(r.points[1].measures[0].peak != r.points[3].measures[0].peak);
   // a run continued from another state is not the run from rest
-  simcar::Scenario fresh = simcar::load_scenario("", {"speed_mph=15", "track.curve_deg=0", "track.superelevation_in=0",
-                                              "track.balance_speed_mph=null", "track.gauge_max_in=56.5",
-                                              "track.crosslevel_cusp_in=1.0", "track.perturbed_rail_lengths=3",
-                                              "run_out_ft=0"});
+  simcar::Scenario fresh =
+      simcar::load_scenario("", {"speed_mph=15", "track.curve_deg=0", "track.superelevation_in=0",
+                                 "track.balance_speed_mph=null", "track.gauge_max_in=56.5",
+                                 "track.crosslevel_cusp_in=1.0", "track.perturbed_rail_lengths=3", "run_out_ft=0"});
   CHECK(simcar::run_scenario(fresh, {}).measures[0].peak != r.points[1].measures[0].peak);
   // a sweep needs 3 perturbed rail lengths
   sw.set.back() = {"track.perturbed_rail_lengths", "2"};

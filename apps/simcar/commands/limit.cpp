@@ -56,8 +56,7 @@ int limit(const LimitArgs& a) {
   }();
   line.clear();
   std::printf("simcar %s: limit of %s for %s\n", version_string(), s.vary.c_str(), s.measure.c_str());
-  for (const auto& p : r.probes)
-  {
+  for (const auto& p : r.probes) {
     std::printf("  %s = %-10g %s = %-10.4g %s\n", s.vary.c_str(), p.value, s.measure.c_str(), p.measure,
                 p.crossed ? "crossed" : "not crossed");
     if (!p.failed_after_crossing.empty())

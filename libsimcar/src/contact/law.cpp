@@ -34,10 +34,6 @@ ProfileLaw make_profile_law(std::shared_ptr<const ContactTable> table, const Pro
 
 namespace {
 
-// Elastic split of a wheel's vertical load V over its two slots (law.hpp): both see the
-// vertical approach D; N_k = K_k (D - g_k)^(3/2), K_k = (cos(angle_k)/approach_k)^(3/2) (Hertz,
-// N = (delta/approach)^(3/2) with the normal approach delta = (D - g) cos(angle)); D from
-// sum N_k e_k = V, e_k = max(cos(angle_k) + s tau_k sin(angle_k), floor).
 // A wheel's two slots with the cosine and sine of their contact angles, taken once per lookup
 // (the load split's two passes, the creep forces and the force on the rail all use them).
 struct Slots {
@@ -51,6 +47,10 @@ struct Slots {
   }
 };
 
+// Elastic split of a wheel's vertical load V over its two slots (law.hpp): both see the
+// vertical approach D; N_k = K_k (D - g_k)^(3/2), K_k = (cos(angle_k)/approach_k)^(3/2) (Hertz,
+// N = (delta/approach)^(3/2) with the normal approach delta = (D - g) cos(angle)); D from
+// sum N_k e_k = V, e_k = max(cos(angle_k) + s tau_k sin(angle_k), floor).
 void split_load(const Slots& sl, double v, const double* tau, double s, double floor, double* n) {
   const ContactPoint* p = sl.p;
   n[0] = n[1] = 0.0;

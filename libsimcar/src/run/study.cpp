@@ -878,9 +878,9 @@ void note_failure(const char* kind, const json& row, std::vector<std::string>& f
 
 // results.csv, results.json and every limit.json from the rows; returns the failed runs and
 // limit searches (StudyOutcome::failures)
-std::vector<std::string> write_tables(const Study& study, const std::string& out_dir, const std::vector<std::string>& run_csv,
-                 const std::vector<json>& run_rows, const std::vector<json>& limit_rows,
-                 const std::vector<json>& sweep_rows) {
+std::vector<std::string> write_tables(const Study& study, const std::string& out_dir,
+                                      const std::vector<std::string>& run_csv, const std::vector<json>& run_rows,
+                                      const std::vector<json>& limit_rows, const std::vector<json>& sweep_rows) {
   const output::MeasureTracker names;
   std::ostringstream csv;
   csv << "id,status";

@@ -42,9 +42,9 @@ VehicleParams modelled_vehicle(const Scenario& s);
 enum class OutputFormat { csv, hdf5 };
 
 struct RunOptions {
-  std::string out_dir;              ///< where to write; empty: write nothing
+  std::string out_dir;                      ///< where to write; empty: write nothing
   OutputFormat format = OutputFormat::csv;  ///< timeseries.csv or timeseries.h5 (same rows)
-  double output_interval_s = 0.01;  ///< timeseries.csv row spacing (peaks use every step)
+  double output_interval_s = 0.01;          ///< timeseries.csv row spacing (peaks use every step)
   /// > 0: rows every this many feet of track instead (long runs; output_interval_s is then unused)
   double output_interval_ft = 0.0;
   /// The channels timeseries.csv carries, by index into output::channel_table(); empty: all.
@@ -63,7 +63,7 @@ struct RunOptions {
 
 /// A run's summary (what summary.json holds), with the state it ended in.
 struct RunResult : RunSummary {
-  double peak_axle1_left_force_lbf = 0;  ///< the lead outer wheel of the report's runs (= its channel's max)
+  double peak_axle1_left_force_lbf = 0;             ///< the lead outer wheel of the report's runs (= its channel's max)
   model::State final_state = model::State::Zero();  ///< the state at the end of the run
 };
 

@@ -121,9 +121,9 @@ std::string limit_json_text(const LimitResult& r);
 
 /// Runs a study into `out_dir` (results.csv, results.json, `runs/<id>/`, `limits/<id>/limit.json`;
 /// the `simcar study` command adds report.html). jobs <= 0: all cores. Returns the number of failed runs and limit
-/// searches. With `resume`, a run whose `runs/<id>/summary.json` is whole and was made by the same scenario, and a limit
-/// search whose limit.json matches, are read back instead of rerun (a run's summary is written last, so its presence
-/// means the run finished); the tables come out identical to an uninterrupted study.
+/// searches. With `resume`, a run whose `runs/<id>/summary.json` is whole and was made by the same scenario, and a
+/// limit search whose limit.json matches, are read back instead of rerun (a run's summary is written last, so its
+/// presence means the run finished); the tables come out identical to an uninterrupted study.
 int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
               const Progress& progress = {}, bool resume = false);
 
