@@ -61,6 +61,14 @@ int parse_jobs(const std::string& v) {
   return static_cast<int>(n);
 }
 
+int parse_precision(const std::string& v) {
+  const double n = parse_number(v, "--precision");
+  if (n != std::floor(n) || n < 1 || n > 17)
+    throw InputError("--precision", "'" + v.substr(0, 40) +
+                                        "' is not a whole number 1-17 (significant digits; 17 round-trips a double)");
+  return static_cast<int>(n);
+}
+
 std::pair<std::string, std::string> parse_set(const std::string& kv) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos) throw InputError("--set", "'" + kv + "' is not of the form dotted.path=value");

@@ -51,6 +51,8 @@ std::string number_text(double v);
 double parse_number(const std::string& v, const char* flag);
 /// --jobs N: a whole number 1-1024.
 int parse_jobs(const std::string& v);
+/// --precision N: a whole number 1-17 (significant digits of timeseries.csv).
+int parse_precision(const std::string& v);
 /// --set dotted.path=value as (path, JSON text of the value); InputError naming --set otherwise.
 std::pair<std::string, std::string> parse_set(const std::string& kv);
 

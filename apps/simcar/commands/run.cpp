@@ -38,13 +38,7 @@ int run(const CLI::App& app, const RunArgs& a) {
                    : option == a.dt_opt       ? "dt_s=" + value
                                               : value);
   RunOptions opt;
-  if (!a.precision.empty()) {
-    const double n = parse_number(a.precision, "--precision");
-    if (n != std::floor(n) || n < 1 || n > 17)
-      throw InputError("--precision", "'" + a.precision.substr(0, 40) +
-                                          "' is not a whole number 1-17 (significant digits; 17 round-trips a double)");
-    opt.precision = static_cast<int>(n);
-  }
+  if (!a.precision.empty()) opt.precision = parse_precision(a.precision);
   const Scenario s = load_scenario(a.path, sets);
   opt.out_dir = a.out;
   opt.format = a.format == "hdf5" ? OutputFormat::hdf5 : OutputFormat::csv;

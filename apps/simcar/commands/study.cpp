@@ -13,7 +13,7 @@ namespace simcar::cli {
 namespace {
 
 struct StudyArgs {
-  std::string path, out, jobs, shard;
+  std::string path, out, jobs, shard, precision;
   bool resume = false, merge = false;
 };
 
@@ -22,6 +22,7 @@ int study(const StudyArgs& a) {
   so.resume = a.resume;
   so.merge = a.merge;
   if (!a.jobs.empty()) so.jobs = parse_jobs(a.jobs);
+  if (!a.precision.empty()) so.precision = parse_precision(a.precision);
   if (!a.shard.empty()) {  // K/N: part K of N
     const std::string& v = a.shard;
     char *end = nullptr, *end2 = nullptr;
@@ -114,6 +115,9 @@ Action add_study(CLI::App& parent) {
   app->add_flag("--resume", a->resume, "reuse every run, limit search and sweep whose inputs are unchanged");
   add_value(*app, "--shard", a->shard, "K/N", "run part K of N only (DIR/shards/K/manifest.json; no tables)");
   app->add_flag("--merge", a->merge, "write the tables from the parts of a sharded study (runs nothing)");
+  add_value(*app, "--precision", a->precision, "N",
+            "significant digits of each number in the runs' timeseries.csv, 1-17 (default 6; a part, its merge "
+            "and a resume must give the same)");
   return [a] { return study(*a); };
 }
 

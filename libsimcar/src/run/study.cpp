@@ -653,7 +653,8 @@ std::string sweep_definition(const Sweep& w) {
       .dump();
 }
 
-Plan make_plan(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs) {
+Plan make_plan(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
+               int precision = RunOptions{}.precision) {
   Plan p;
   const std::size_t n = study.runs.size(), nl = study.limits.size(), nw = study.sweeps.size();
   p.runs.resize(n);
@@ -669,9 +670,14 @@ Plan make_plan(const Study& study, const std::string& study_dir, const std::stri
       if (i < n) {
         const StudyRun& r = study.runs[i];
         p.runs[i].options.out_dir = (fs::path(out_dir) / "runs" / r.id).string();
+        p.runs[i].options.precision = precision;
         p.runs[i].scenario = scenario_of(study_dir, r.scenario_path, r.set);
         p.loaded[i] = true;
-        p.run_hash[i] = inputs_hash(kRunRecord, p.runs[i].scenario);
+        // the default precision adds nothing, so records written before the option still match
+        p.run_hash[i] = inputs_hash(precision == RunOptions{}.precision
+                                        ? std::string(kRunRecord)
+                                        : std::string(kRunRecord) + ", precision " + std::to_string(precision),
+                                    p.runs[i].scenario);
         p.costs[i] = run_cost(p.runs[i].scenario);
       } else if (i < n + nl) {
         const LimitSearch& l = study.limits[i - n];
@@ -1021,9 +1027,10 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     throw InputError("--shard", std::to_string(opt.shard) + "/" + std::to_string(opt.shards) +
                                     " is not a part K/N with 1 <= K <= N");
   if (opt.merge && opt.shards > 0) throw InputError("--merge", "merges every part: it takes no --shard");
+  require_in_range("--precision", opt.precision, 1, 17, "significant digits");
   const StudyLock lock(out_dir, opt.shards > 0 ? opt.shard : 0);
   fs::create_directories(fs::path(out_dir) / "runs");
-  const Plan p = make_plan(study, study_dir, out_dir, opt.jobs);
+  const Plan p = make_plan(study, study_dir, out_dir, opt.jobs, opt.precision);
   if (opt.merge) return merge_parts(study, study_dir, out_dir, p);
 
   const std::size_t n = study.runs.size(), nl = study.limits.size(), nw = study.sweeps.size();

@@ -138,6 +138,10 @@ struct StudyOptions {
   /// Write the tables from the parts' files, after checking every part is complete and was
   /// made from this study (its content hash); nothing is run.
   bool merge = false;
+  /// Significant digits of the runs' timeseries.csv (RunOptions::precision, 1-17). Part of each
+  /// run's inputs hash when not the default: a resume at another precision reruns the runs, and
+  /// a merge refuses parts written at another one.
+  int precision = 6;
   /// Called (serialised) before the first limit search this process runs and after each one:
   /// done, total (a progress line; the runs have `run_study`'s Progress).
   std::function<void(int done, int total)> limit_progress = {};
