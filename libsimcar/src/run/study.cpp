@@ -982,11 +982,12 @@ StudyOutcome merge_parts(const Study& study, const std::string& study_dir, const
       bad_part(out_dir, k,
                "was made as one of " + m.at("shards").dump() + " parts, part 1 as one of " + std::to_string(shards));
     if (m.value("study_sha256", "") != hash)
-      bad_part(out_dir, k,
-               "was made from another study, other scenario or vehicle files or another simcar (its "
-               "study_sha256 " +
-                   m.value("study_sha256", "?").substr(0, 16) + "... is not this study's " + hash.substr(0, 16) +
-                   "...): run the part again");
+      bad_part(
+          out_dir, k,
+          "was made from another study, other scenario or vehicle files, another --precision or another simcar (its "
+          "study_sha256 " +
+              m.value("study_sha256", "?").substr(0, 16) + "... is not this study's " + hash.substr(0, 16) +
+              "...): run the part again");
     if (m.value("complete", false) != true || m.value("items", json()) != part_items(study, p, part, k))
       bad_part(out_dir, k,
                "does not hold the runs this study assigns to part " + std::to_string(k) + ": run the part again");
