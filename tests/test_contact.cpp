@@ -486,3 +486,37 @@ TEST_CASE("profile law: the flanged rail gives way until its deflection balances
     }
   CHECK(flanged > 40);
 }
+
+TEST_CASE("a shared contact table is the table of its inputs, built once", "[contact][geometry]") {
+  const Profile wheel = load_profile(kProfiles + "/wheel-aar1b-new.csv", ProfileKind::wheel);
+  const Profile rail = load_profile(kProfiles + "/rail-136re.csv", ProfileKind::rail);
+  ContactSetup setup;
+  setup.gauge_in = 56.75;
+  const auto a = shared_contact_table(wheel, rail, setup);
+  // the same inputs (profiles loaded again, an equal setup): the same table, not a new one
+  const auto b = shared_contact_table(load_profile(kProfiles + "/wheel-aar1b-new.csv", ProfileKind::wheel),
+                                      load_profile(kProfiles + "/rail-136re.csv", ProfileKind::rail), setup);
+  CHECK(a == b);
+  // and it is the table build_contact_table makes
+  const ContactTable fresh = build_contact_table(wheel, rail, setup);
+  REQUIRE(a->rows().size() == fresh.rows().size());
+  for (std::size_t i = 0; i < fresh.rows().size(); i += 7) {
+    CHECK(a->rows()[i].y == fresh.rows()[i].y);
+    CHECK(a->rows()[i].roll == fresh.rows()[i].roll);
+    CHECK(a->rows()[i].point[left][flange].gap == fresh.rows()[i].point[left][flange].gap);
+  }
+  CHECK(a->flange_contact_y() == fresh.flange_contact_y());
+  // any other input: another table
+  ContactSetup wider = setup;
+  wider.gauge_in = 57.0;
+  CHECK(shared_contact_table(wheel, rail, wider) != a);
+  ContactSetup canted = setup;
+  canted.rail_cant = 0.0;
+  CHECK(shared_contact_table(wheel, rail, canted) != a);
+  CHECK(shared_contact_table(load_profile(kProfiles + "/wheel-aar1b-worn.csv", ProfileKind::wheel), rail, setup) != a);
+  // the same points smoothed otherwise are another fit, so another table
+  SmoothingOptions rough;
+  rough.window_in = 0.06;
+  CHECK(shared_contact_table(load_profile(kProfiles + "/wheel-aar1b-new.csv", ProfileKind::wheel, rough), rail,
+                             setup) != a);
+}

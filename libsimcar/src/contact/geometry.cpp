@@ -3,8 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <deque>
 #include <limits>
+#include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "simcar/core/error.hpp"
 
@@ -387,6 +391,57 @@ double ContactTable::rail_level_shift(double axle_y, double* slope) const {
   }
   if (slope) *slope = dyc;
   return axle_y < 0.0 ? -yc : yc;
+}
+
+namespace {
+// every input of a table as bytes: equal keys, equal tables
+void put(std::string& key, double v) {
+  char b[sizeof v];
+  std::memcpy(b, &v, sizeof v);
+  key.append(b, sizeof v);
+}
+void put(std::string& key, const std::string& text) {
+  put(key, static_cast<double>(text.size()));
+  key += text;
+}
+void put(std::string& key, const Profile& p) {  // the fit the table reads (at()), not the raw points
+  put(key, p.source());
+  put(key, static_cast<double>(p.kind() == ProfileKind::wheel));
+  put(key, static_cast<double>(p.node_y().size()));
+  for (const auto* v : {&p.node_y(), &p.node_z(), &p.node_slope(), &p.node_curvature()})
+    for (double x : *v) put(key, x);
+}
+}  // namespace
+
+std::shared_ptr<const ContactTable> shared_contact_table(const Profile& wheel, const Profile& rail,
+                                                         const ContactSetup& setup) {
+  std::string key;
+  put(key, wheel);
+  put(key, rail);
+  for (double v : {setup.gauge_in, setup.gauge_depth_in, setup.rail_cant, setup.back_to_back_in,
+                   setup.flange_back_to_tape_line_in, setup.wheel_radius_in, setup.y_max_in, setup.y_step_in,
+                   setup.search_step_in, setup.two_point_tolerance_in, setup.material.youngs_modulus_psi,
+                   setup.material.poisson})
+    put(key, v);
+  static std::mutex guard;
+  static std::deque<std::pair<std::string, std::shared_ptr<const ContactTable>>> kept;  // newest first
+  constexpr std::size_t kKept = 16;
+  const auto find = [&]() -> std::shared_ptr<const ContactTable> {
+    for (const auto& [k, t] : kept)
+      if (k == key) return t;
+    return nullptr;
+  };
+  {
+    const std::lock_guard<std::mutex> lock(guard);
+    if (auto t = find()) return t;
+  }
+  // built outside the lock (a second thread may build the same table meanwhile: the first kept wins)
+  auto built = std::make_shared<const ContactTable>(build_contact_table(wheel, rail, setup));
+  const std::lock_guard<std::mutex> lock(guard);
+  if (auto t = find()) return t;
+  kept.emplace_front(std::move(key), built);
+  if (kept.size() > kKept) kept.pop_back();
+  return built;
 }
 
 double ContactTable::centred_rolling_radius() const {

@@ -29,8 +29,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// wheel_rail.law = profile: the contact table, built once per run from the two profiles at the
-// track's nominal gauge (docs/contact.md); a profile file that fails names its field
+// wheel_rail.law = profile: the contact table of the two profiles at the track's nominal gauge
+// (docs/contact.md), shared by the runs of the process that use the same (shared_contact_table);
+// a profile file that fails names its field
 std::optional<contact::ProfileLaw> profile_law(const Scenario& s, const WheelRailParams& wr, double semi_clearance) {
   const WheelRailLawScenario& w = s.wheel_rail_law;
   if (w.law != WheelRailLaw::profile) return std::nullopt;
@@ -60,8 +61,7 @@ std::optional<contact::ProfileLaw> profile_law(const Scenario& s, const WheelRai
   p.rail_lateral_stiffness = wr.flange_lead_stiffness;
   p.nominal_semi_clearance_in = semi_clearance;
   try {
-    return contact::make_profile_law(
-        std::make_shared<const contact::ContactTable>(contact::build_contact_table(wheel, rail, setup)), p);
+    return contact::make_profile_law(contact::shared_contact_table(wheel, rail, setup), p);
   } catch (const InputError& e) {
     throw InputError("wheel_rail.law", std::string("the profile law of ") + wheel.source() + " on " + rail.source() +
                                            " at gauge " + detail::format_number(setup.gauge_in) + " in: " + e.what());

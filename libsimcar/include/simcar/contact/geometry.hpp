@@ -38,6 +38,7 @@
 
 #include <array>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -145,6 +146,14 @@ class ContactTable {
 /// Builds the table. InputError if the setup is out of range, the rail profile does not reach
 /// the gauge point, or no contact is found at some y (e.g. y_max beyond the flange).
 ContactTable build_contact_table(const Profile& wheel, const Profile& rail, const ContactSetup& setup = {});
+
+/// build_contact_table's table, shared: the same inputs (both profiles' points and sources, every
+/// setup field) give the same table, built once and kept for the next caller (the last 16 tables
+/// of the process; thread-safe). A study's runs and a limit search's probes on one profile pair
+/// and gauge build it once, not once a run. The table is immutable, so sharing changes nothing
+/// it computes.
+std::shared_ptr<const ContactTable> shared_contact_table(const Profile& wheel, const Profile& rail,
+                                                         const ContactSetup& setup = {});
 
 /// The slot carrying the rigid contact (the smaller gap) of `side` in `row`.
 inline const ContactPoint& primary(const ContactRow& row, Side side) {

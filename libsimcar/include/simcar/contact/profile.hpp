@@ -68,6 +68,11 @@ class Profile {
   /// The raw (unsmoothed) points as loaded.
   const std::vector<double>& raw_y() const { return raw_y_; }
   const std::vector<double>& raw_z() const { return raw_z_; }
+  /// The fit at its grid nodes (what at() interpolates): y, z, dz/dy and d2z/dy2 there.
+  const std::vector<double>& node_y() const { return y_; }
+  const std::vector<double>& node_z() const { return z_; }
+  const std::vector<double>& node_slope() const { return dz_; }
+  const std::vector<double>& node_curvature() const { return d2z_; }
   /// Largest |smoothed z - raw z| over the raw points, in: how much the smoothing moved them.
   double smoothing_deviation() const;
 
