@@ -211,7 +211,7 @@ void BM_SampleRunAdaptive(benchmark::State& state) {
 BENCHMARK(BM_SampleRunAdaptive)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // the adaptive run with the profile-based wheel/rail law (wheel_rail.law = profile, the shipped
-// AAR-1B new wheel on 132RE rail; docs/contact.md), the contact table built in every run, beside
+// AAR-1B new wheel on 132RE rail; docs/contact.md), its one run building the contact table, beside
 // BM_SampleRunAdaptive (the approximate law, the same settings); timed at the adaptive step
 // only (it also runs at the fixed step since the law's continuity fix, docs/contact.md).
 void BM_SampleRunAdaptiveProfileLaw(benchmark::State& state) {

@@ -418,10 +418,10 @@ std::shared_ptr<const ContactTable> shared_contact_table(const Profile& wheel, c
   std::string key;
   put(key, wheel);
   put(key, rail);
-  for (double v : {setup.gauge_in, setup.gauge_depth_in, setup.rail_cant, setup.back_to_back_in,
-                   setup.flange_back_to_tape_line_in, setup.wheel_radius_in, setup.y_max_in, setup.y_step_in,
-                   setup.search_step_in, setup.two_point_tolerance_in, setup.material.youngs_modulus_psi,
-                   setup.material.poisson})
+  for (double v :
+       {setup.gauge_in, setup.gauge_depth_in, setup.rail_cant, setup.back_to_back_in, setup.flange_back_to_tape_line_in,
+        setup.wheel_radius_in, setup.y_max_in, setup.y_step_in, setup.search_step_in, setup.two_point_tolerance_in,
+        setup.material.youngs_modulus_psi, setup.material.poisson})
     put(key, v);
   static std::mutex guard;
   static std::deque<std::pair<std::string, std::shared_ptr<const ContactTable>>> kept;  // newest first

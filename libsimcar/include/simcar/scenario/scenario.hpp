@@ -82,7 +82,8 @@ struct Readings {
 
 /// The wheel/rail law of a scenario (`wheel_rail.law` and what the profile law needs), in the
 /// wheel_rail group beside WheelRailParams' numbers. With law = profile the contact table is
-/// built once per run (run/run.hpp, Prepared) from the two profiles at the track's nominal gauge
+/// built for a run (run/run.hpp, Prepared; shared with the process's other runs that build the
+/// same, contact::shared_contact_table) from the two profiles at the track's nominal gauge
 /// (track.gauge_min_in) and this rail cant; WheelRailParams' mu is the profile law's friction and
 /// its flange_lead_stiffness the flanged rail's lateral stiffness (docs/contact.md).
 struct WheelRailLawScenario {
