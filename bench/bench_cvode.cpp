@@ -58,10 +58,7 @@ Scenario sample(double mph = 0.0) {
 }
 
 // the run's duration, as run_scenario takes it: the track and the run-out after it
-double duration_of(const Scenario& s, const Prepared& p) {
-  const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : s.vehicle.axle_spread();
-  return (p.geometry.length() + run_out) / p.speed;
-}
+double duration_of(const Scenario& s, const Prepared& p) { return run_end_in(s, p.geometry) / p.speed; }
 
 struct Outcome {
   long steps = 0, evaluations = 0, jacobians = 0;

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 
 #include "simcar/core/error.hpp"
+#include "simcar/io/files.hpp"
 #include "simcar/run/study.hpp"
 
 namespace simcar::cli {
@@ -21,6 +23,19 @@ CLI::Option* add_value(CLI::App& app, const std::string& name, std::vector<std::
 CLI::Option* add_value(CLI::App& app, const std::string& name, std::string& value, const std::string& type,
                        const std::string& help) {
   return app.add_option(name, value, help)->type_name(type)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+}
+
+void write_output(const std::string& dir, const std::string& name, const std::string& text) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw simcar::OutputError(dir + ": cannot create the output folder (" + ec.message() + ")");
+  const std::string file = (std::filesystem::path(dir) / name).string();
+  simcar::io::write_file_whole(file, text);
+  std::printf("  wrote %s\n", file.c_str());
+}
+
+CLI::Option* add_sets(CLI::App& app, std::vector<std::string>& sets) {
+  return add_value(app, "--set", sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
 }
 
 CLI::Option* add_scenario(CLI::App& app, std::string& path) {

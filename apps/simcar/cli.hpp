@@ -39,6 +39,12 @@ CLI::Option* add_value(CLI::App& app, const std::string& name, std::string& valu
                        const std::string& help);
 /// The optional SCENARIO.json positional (empty: the report's sample scenario).
 CLI::Option* add_scenario(CLI::App& app, std::string& path);
+/// DIR/NAME written whole (DIR made if missing), then "  wrote DIR/NAME" on stdout; an
+/// OutputError naming DIR when it cannot be made.
+void write_output(const std::string& dir, const std::string& name, const std::string& text);
+
+/// --set PATH=VALUE (repeatable), as every command that takes a scenario has it.
+CLI::Option* add_sets(CLI::App& app, std::vector<std::string>& sets);
 
 /// The values of `options` in the order they were given on the command line (--set beside
 /// --integrator and --dt: a later one wins), each with its option.

@@ -43,11 +43,7 @@ int contact_table(const ContactArgs& a) {
               a.rail.c_str(), setup.gauge_in, setup.rail_cant);
   std::printf("  flange contact at a shift of %.4f in, flange angle %.1f deg\n", t.flange_contact_y(),
               units::rad_to_deg(t.flange_max_angle()));
-  if (!a.out.empty()) {
-    std::filesystem::create_directories(a.out);
-    io::write_file_whole((std::filesystem::path(a.out) / "contact.csv").string(), csv);
-    std::printf("  wrote %s/contact.csv\n", a.out.c_str());
-  }
+  if (!a.out.empty()) write_output(a.out, "contact.csv", csv);
   return 0;
 }
 

@@ -64,12 +64,7 @@ int curve(const CurveArgs& a) {
               << ax.angle_of_attack_deg << ',' << ax.lateral_in << ',' << ax.yaw_moment << '\n';
         }
       }
-  if (!a.out.empty()) {
-    std::filesystem::create_directories(a.out);
-    const std::string file = (std::filesystem::path(a.out) / "curve.csv").string();
-    io::write_file_whole(file, csv.str());
-    std::printf("wrote %s\n", file.c_str());
-  }
+  if (!a.out.empty()) write_output(a.out, "curve.csv", csv.str());
   return 0;
 }
 
@@ -83,7 +78,7 @@ Action add_curve(CLI::App& parent) {
   add_value(*app, "--curves", a->curves, "DEG,DEG,...", "curvatures, deg (default 3,5,8,10,12,15)");
   add_value(*app, "--mu", a->mus, "MU,MU,...", "wheel/rail friction coefficients (default 0.375)");
   add_value(*app, "--gauge", a->gauges, "IN,IN,...", "track gauges, in (default 56.5)");
-  add_value(*app, "--set", a->sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
+  add_sets(*app, a->sets);
   add_value(*app, "--out", a->out, "DIR", "write DIR/curve.csv");
   return [a] { return curve(*a); };
 }

@@ -92,7 +92,7 @@ Action add_envelope(CLI::App& parent) {
                           "gauge, crosslevel, alignment, sinusoid, sinusoid:W (default: the first four)");
   a->criteria_opt = add_value(*app, "--criteria", a->criteria, "NAME,...", "the criteria that trip (default: all)");
   a->tol_opt = add_value(*app, "--tol", a->tol, "T", "the limit searches' tolerance, in");
-  add_value(*app, "--set", a->sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
+  add_sets(*app, a->sets);
   a->jobs_opt = add_value(*app, "--jobs", a->jobs, "N", "parallel searches, 1-1024 (default: one per core)");
   app->add_flag("--resume", a->resume, "read back the searches an earlier envelope of the same inputs finished");
   add_value(*app, "--out", a->out, "DIR", "the output folder (default: out/envelope)");

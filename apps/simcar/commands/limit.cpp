@@ -66,11 +66,7 @@ int limit(const LimitArgs& a) {
     std::printf("  critical value: %.4g (bracket %.4g to %.4g)\n", *r.critical_value, r.bracket_low, r.bracket_high);
   else
     std::printf("  no critical value in [%g, %g]: %s\n", s.from, s.to, r.note.c_str());
-  if (!a.out.empty()) {
-    std::filesystem::create_directories(a.out);
-    io::write_file_whole((std::filesystem::path(a.out) / "limit.json").string(), limit_json_text(r));
-    std::printf("  wrote %s/limit.json\n", a.out.c_str());
-  }
+  if (!a.out.empty()) write_output(a.out, "limit.json", limit_json_text(r));
   return 0;
 }
 
@@ -84,10 +80,11 @@ Action add_limit(CLI::App& parent) {
   add_value(*app, "--vary", a->vary, "FIELD", "the dotted path of the field to vary (needed)");
   add_value(*app, "--from", a->from, "A", "one end of the range (needed)");
   add_value(*app, "--to", a->to, "B", "the other end (needed)");
-  add_value(*app, "--measure", a->measure, "NAME",
-            "roll_exceeds_5deg, wheel_lift, rail_climb, wheel_drop_rigid or wheel_drop_with_rail_deflection");
+  std::string measures;  // from the measure table, so that the help names every measure
+  for (const auto& m : output::measure_table()) measures += (measures.empty() ? "" : ", ") + std::string(m.name);
+  add_value(*app, "--measure", a->measure, "NAME", "one of " + measures);
   add_value(*app, "--tol", a->tol, "T", "stop when the bracket is narrower than this");
-  add_value(*app, "--set", a->sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
+  add_sets(*app, a->sets);
   add_value(*app, "--out", a->out, "DIR", "write DIR/limit.json");
   return [a] { return limit(*a); };
 }

@@ -90,13 +90,11 @@ int modes(const ModesArgs& a) {
   }
   std::printf("\n  (oscillatory modes below 30 Hz shown; aperiodic ones in modes.json)\n");
   if (!out.empty()) {
-    std::filesystem::create_directories(out);
     const nlohmann::json doc = {{"simcar_version", version_string()},
                                 {"scenario", nlohmann::json::parse(to_json_string(base))},
                                 {"rail_length_ft", rail_ft},
                                 {"speeds", speeds}};
-    io::write_file_whole((std::filesystem::path(out) / "modes.json").string(), doc.dump(2) + "\n");
-    std::printf("  wrote %s/modes.json\n", out.c_str());
+    write_output(out, "modes.json", doc.dump(2) + "\n");
   }
   return 0;
 }
@@ -112,7 +110,7 @@ Action add_modes(CLI::App& parent) {
   add_scenario(*app, a->path);
   add_value(*app, "--speed-range", a->speed_range, "A:B:STEP", "speeds, mph (default: the scenario's)");
   add_value(*app, "--rail-length", a->rail_length, "FT", "the rail length of the resonance speeds, 1-400 ft");
-  add_value(*app, "--set", a->sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
+  add_sets(*app, a->sets);
   add_value(*app, "--out", a->out, "DIR", "write DIR/modes.json");
   return [a] { return modes(*a); };
 }

@@ -59,10 +59,9 @@ int run(const CLI::App& app, const RunArgs& a) {
                 *s.track.balance_speed_mph);
   std::fflush(stdout);
   ProgressLine progress;
-  if (progress.active()) {  // the distance axle 1 runs: the track, then the run-out (as projected_output_bytes)
+  if (progress.active()) {  // the distance axle 1 runs: the track, then the run-out
     const Prepared p(s);
-    const double length_ft = units::in_to_ft(p.geometry.length() +
-                                             (s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : s.vehicle.axle_spread()));
+    const double length_ft = units::in_to_ft(run_end_in(s, p.geometry));
     opt.observer = [&progress, length_ft](const integrate::Sample& sample, const output::Channels&) {
       char line[128];
       const double ft = units::in_to_ft(sample.distance);
@@ -111,7 +110,7 @@ Action add_run(CLI::App& parent) {
   a->integrator_opt = add_value(*app, "--integrator", a->integrator, "NAME",
                                 "one of " + choice_list<integrate::Integrator>() + " (= --set integrator=NAME)");
   a->dt_opt = add_value(*app, "--dt", a->dt, "S", "the time step, s (= --set dt_s=S)");
-  a->set_opt = add_value(*app, "--set", a->sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
+  a->set_opt = add_sets(*app, a->sets);
   add_value(*app, "--output-interval", a->interval, "0.01s|1ft",
             "the rows of timeseries.csv: every so many seconds (s) or feet (ft)");
   add_value(*app, "--channels", a->channels, "NAME,NAME,...", "the channels timeseries.csv carries (default: all)");

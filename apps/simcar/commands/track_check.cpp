@@ -28,11 +28,7 @@ int track_check(const TrackCheckArgs& a) {
   const track::CheckResult r = track::check(p.geometry, fra_class);
   std::printf("simcar %s: track of %s against 49 CFR 213, class %d\n%s", version_string(), s.name.c_str(), fra_class,
               track::to_table(r).c_str());
-  if (!a.out.empty()) {
-    std::filesystem::create_directories(a.out);
-    io::write_file_whole((std::filesystem::path(a.out) / "exceptions.json").string(), track::to_json(r));
-    std::printf("  wrote %s/exceptions.json\n", a.out.c_str());
-  }
+  if (!a.out.empty()) write_output(a.out, "exceptions.json", track::to_json(r));
   return 0;
 }
 
@@ -46,7 +42,7 @@ Action add_track_check(CLI::App& parent) {
   auto a = std::make_shared<TrackCheckArgs>();
   add_scenario(*app, a->path);
   add_value(*app, "--class", a->fra_class, "N", "the track class, 1-5 (default 2: 10-25 mph)");
-  add_value(*app, "--set", a->sets, "PATH=VALUE", "set a scenario field by its dotted path (repeatable)");
+  add_sets(*app, a->sets);
   add_value(*app, "--out", a->out, "DIR", "write DIR/exceptions.json");
   return [a] { return track_check(*a); };
 }

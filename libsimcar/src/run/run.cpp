@@ -88,10 +88,13 @@ std::vector<int> channels_from_names(const std::string& list) {
   return out;
 }
 
+double run_end_in(const Scenario& s, const track::Geometry& g) {
+  return g.length() + (s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : s.vehicle.axle_spread());
+}
+
 double projected_output_bytes(const Scenario& s, const RunOptions& options) {
   const Prepared p(s);
-  const double length_in =
-      p.geometry.length() + (s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : s.vehicle.axle_spread());
+  const double length_in = run_end_in(s, p.geometry);
   const double rows = options.output_interval_ft > 0.0 ? units::in_to_ft(length_in) / options.output_interval_ft
                                                        : length_in / p.speed / options.output_interval_s;
   const double columns = 2.0 + (options.channels.empty() ? output::kChannels : options.channels.size());
@@ -190,8 +193,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const Prepared prepared(s);
   integrate::Course course = prepared.course();
   course.start = options.start_in;
-  const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : s.vehicle.axle_spread();
-  const double end = prepared.geometry.length() + run_out;
+  const double end = run_end_in(s, prepared.geometry);
   if (!(options.start_in >= 0.0 && options.start_in < end))
     throw InputError("start_in",
                      "value " + detail::format_number(options.start_in) + " in must lie on the track, before its end");

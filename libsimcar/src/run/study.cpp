@@ -591,10 +591,7 @@ namespace {
 
 // a run's expected cost: its simulated time, s (each step costs about the same)
 double run_cost(const Scenario& s) try {
-  const track::Geometry g(track_spec(s, s.vehicle));
-  const double car_length = 2.0 * (s.vehicle.half_wheelbase + s.vehicle.truck_semi_spacing);
-  const double run_out = s.run_out_ft ? units::ft_to_in(*s.run_out_ft) : car_length;
-  return (g.length() + run_out) / units::mph_to_in_s(s.speed_mph);
+  return run_end_in(s, track::Geometry(track_spec(s, s.vehicle))) / units::mph_to_in_s(s.speed_mph);
 } catch (const std::exception&) {  // fails when it runs: cheap
   return 0.0;
 }

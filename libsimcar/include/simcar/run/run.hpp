@@ -33,6 +33,10 @@ struct Prepared {
   model::InputVector start_inputs() const { return integrate::input_vector(course().inputs(0.0)); }
 };
 
+/// Where a run of `s` on its track `g` ends: axle 1's distance, in, after the track and the
+/// run-out (run_out_ft; unset: axle 1 to axle 4, so that every axle crosses the whole track).
+double run_end_in(const Scenario& s, const track::Geometry& g);
+
 /// The vehicle parameters the model is built with: the scenario's, with its readings applied
 /// (Readings::body_roll_inertia).
 VehicleParams modelled_vehicle(const Scenario& s);
