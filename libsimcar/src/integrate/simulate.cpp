@@ -235,7 +235,7 @@ class NewtonStepper {
         if (attempt > 0 && it > 0) form_jacobian(x0, rate0, z, u1, inertia, st);
         const State r = residual(x0, rate0, z, u1, inertia);
         ++st.evaluations;
-        State dz = lu_.solve(-r);
+        State dz = -(inverse_ * r);
         if (!dz.allFinite()) break;
         if (attempt > 0) {  // damped: backtrack until the residual falls (segments can make Newton cycle)
           const double r0 = r.norm();
@@ -297,8 +297,9 @@ class NewtonStepper {
     }
     st.evaluations += kStates + 1;
     ++st.jacobians;
-    lu_.compute(J);
-    have_jacobian_ = lu_.rcond() > o_.min_rcond;
+    const Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu(J);
+    have_jacobian_ = lu.rcond() > o_.min_rcond;
+    inverse_ = lu.inverse();
     jacobian_inertia_ = inertia;
   }
 
@@ -322,7 +323,11 @@ class NewtonStepper {
   static constexpr double theta_ = 1.0;
   Coords scale_;
   State weight_;
-  Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
+  // The last Jacobian's inverse: each Newton update is one product with it. Eigen's LU solve
+  // (two triangular solves of a fixed 32 x 32) took a quarter of a run, at 4 times the
+  // product's time; the inverse costs as much as 19 solves and is formed once per Jacobian
+  // (once in 57 steps, about 280 updates, on the sample run).
+  Eigen::Matrix<double, kStates, kStates> inverse_ = Eigen::Matrix<double, kStates, kStates>::Zero();
   bool have_jacobian_ = false;
   bool jacobian_inertia_ = false;
 };
@@ -603,6 +608,8 @@ class TrBdf2 {
   Coords scale_;
   Eigen::Matrix<double, kStates, kStates> jac_ = Eigen::Matrix<double, kStates, kStates>::Zero();
   bool fresh_jacobian_ = false;
+  // (an inverse, as NewtonStepper keeps, does not pay here: it costs as much as 19 LU solves,
+  // and the step size, hence N, changes every few steps)
   Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
   bool have_lu_ = false, lu_inertia_ = false;
   double lu_hd_ = 0;
