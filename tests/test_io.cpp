@@ -203,16 +203,66 @@ TEST_CASE("a limit probe that fails after its measure was crossed counts as cros
   s.tol = 0.002;
   s.set = set;
   s.measure = "wheel_drop_with_rail_deflection";
+  s.whole_runs = true;  // by default the probe would stop where it crossed, before the failure
   const simcar::LimitResult r = simcar::find_limit(s);
   REQUIRE(r.probes.size() >= 2);
   CHECK(r.probes[1].value == 0.005);
   CHECK(r.probes[1].crossed);
   CHECK(r.probes[1].failed_after_crossing.find("diverged") != std::string::npos);
   CHECK(r.probes[0].failed_after_crossing.empty());
+  CHECK_FALSE(r.probes[1].stopped_at_ft);
   CHECK(simcar::limit_json_text(r).find("failed_after_crossing") != std::string::npos);
+  // stopped where it crossed (the default), the same probe never reaches the failure
+  s.whole_runs = false;
+  const simcar::LimitResult stopped = simcar::find_limit(s);
+  REQUIRE(stopped.probes.size() == r.probes.size());
+  CHECK(stopped.probes[1].crossed);
+  CHECK(stopped.probes[1].failed_after_crossing.empty());
+  REQUIRE(stopped.probes[1].stopped_at_ft);
+  CHECK(*stopped.probes[1].stopped_at_ft < 94.0);
   // a failure before the measure was crossed leaves the probe without a verdict: the search fails
   s.measure = "roll_exceeds_5deg";
   CHECK_THROWS_AS(simcar::find_limit(s), simcar::RunFailed);
+}
+
+TEST_CASE("a limit probe stopped where its measure is crossed gives the whole run's verdict and limit", "[io]") {
+  // the gauge widening limit on a 10 deg curve (the report study's gauge-10deg search, shortened)
+  simcar::LimitSearch s;
+  s.set = {{"track.curve_deg", "10"}, {"track.perturbed_rail_lengths", "2"}, {"track.gauge_min_in", "56.5"}};
+  s.vary = "track.gauge_max_in";
+  s.from = 57.0;
+  s.to = 59.0;
+  s.tol = 0.05;
+  s.measure = "wheel_drop_with_rail_deflection";
+  s.whole_runs = true;
+  const simcar::LimitResult whole = simcar::find_limit(s);
+  s.whole_runs = false;
+  const simcar::LimitResult stopped = simcar::find_limit(s);
+  REQUIRE(whole.critical_value);
+  REQUIRE(stopped.critical_value);
+  CHECK(*stopped.critical_value == *whole.critical_value);
+  REQUIRE(stopped.probes.size() == whole.probes.size());
+  const double threshold = simcar::output::measure_table()[static_cast<std::size_t>(simcar::measure_index(s.measure))].threshold;
+  int stops = 0;
+  for (std::size_t i = 0; i < whole.probes.size(); ++i) {
+    const auto &w = whole.probes[i], &p = stopped.probes[i];
+    INFO("probe " << i << ": " << s.vary << " = " << p.value);
+    CHECK(p.value == w.value);
+    CHECK(p.crossed == w.crossed);
+    CHECK(p.stopped_at_ft.has_value() == p.crossed);
+    CHECK_FALSE(w.stopped_at_ft);
+    if (p.crossed) {
+      ++stops;
+      // a smaller peak is worse for this measure: the stop is at the first value past the
+      // threshold, which the whole run then passes further (or equals)
+      CHECK(p.measure <= threshold);
+      CHECK(w.measure <= p.measure);
+    } else {
+      CHECK(p.measure == w.measure);  // a probe that never crosses runs to its end either way
+    }
+  }
+  CHECK(stops >= 1);
+  CHECK(simcar::limit_json_text(stopped).find("stopped_at_ft") != std::string::npos);
 }
 
 TEST_CASE("a study interrupted and resumed gives the same tables as one run straight through", "[io]") {

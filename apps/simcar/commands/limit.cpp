@@ -15,6 +15,7 @@ namespace {
 struct LimitArgs {
   std::string path, out, vary, from, to, measure, tol;
   std::vector<std::string> sets;
+  bool whole_runs = false;
 };
 
 int limit(const LimitArgs& a) {
@@ -26,6 +27,7 @@ int limit(const LimitArgs& a) {
   if (!a.from.empty()) s.from = parse_number(a.from, "--from");
   if (!a.to.empty()) s.to = parse_number(a.to, "--to");
   if (!a.tol.empty()) s.tol = parse_number(a.tol, "--tol");
+  s.whole_runs = a.whole_runs;
   for (const auto& kv : a.sets) s.set.push_back(parse_set(kv));
   if (s.vary.empty()) throw InputError("--vary", "needed: the dotted path of the field to vary");
   if (a.from.empty() || a.to.empty()) throw InputError("--from/--to", "both ends of the range are needed");
@@ -61,6 +63,7 @@ int limit(const LimitArgs& a) {
                 p.crossed ? "crossed" : "not crossed");
     if (!p.failed_after_crossing.empty())
       std::printf("    (crossed, then the run failed: %s)\n", p.failed_after_crossing.c_str());
+    if (p.stopped_at_ft) std::printf("    (stopped where it crossed, at %.1f ft)\n", *p.stopped_at_ft);
   }
   if (r.critical_value)
     std::printf("  critical value: %.4g (bracket %.4g to %.4g)\n", *r.critical_value, r.bracket_low, r.bracket_high);
@@ -84,6 +87,9 @@ Action add_limit(CLI::App& parent) {
   for (const auto& m : output::measure_table()) measures += (measures.empty() ? "" : ", ") + std::string(m.name);
   add_value(*app, "--measure", a->measure, "NAME", "one of " + measures);
   add_value(*app, "--tol", a->tol, "T", "stop when the bracket is narrower than this");
+  app->add_flag("--whole-runs", a->whole_runs,
+                "run every probe to its end (each probe's measure is then the whole run's peak; by default a probe "
+                "stops where its measure is first crossed, which gives the same limit)");
   add_sets(*app, a->sets);
   add_value(*app, "--out", a->out, "DIR", "write DIR/limit.json");
   return [a] { return limit(*a); };

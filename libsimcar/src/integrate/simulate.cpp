@@ -111,11 +111,13 @@ struct Emitter {
   const Course& course;
   const Observer& observe;
   model::Data d;
+  double last_time = 0;  // of the last sample observed
   void operator()(double t, const State& x) {
     const track::Inputs in = course.inputs(t);
     check(t, x);
     model::evaluate(m, x, input_vector(in), d);
     require_small_motion(course, t, d);
+    last_time = t;
     observe(Sample{t, course.distance(t), x, d, in});
     check_derailment(course, t, d);
   }
@@ -123,6 +125,7 @@ struct Emitter {
   void operator()(double t, const State& x, const track::Inputs& in, const model::Data& evaluated) {
     check(t, x);
     require_small_motion(course, t, evaluated);
+    last_time = t;
     observe(Sample{t, course.distance(t), x, evaluated, in});
     check_derailment(course, t, evaluated);
   }
@@ -753,6 +756,10 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
   } catch (const Derailed& stop) {
     st.derailment = stop.what;
     st.simulated_time = stop.what.time;
+    return st;
+  } catch (const StopRun&) {  // the observer has seen enough
+    st.stopped = true;
+    st.simulated_time = emit.last_time;
     return st;
   }
   return {};

@@ -213,7 +213,7 @@ Study load_study(const std::string& path) {
     for (std::size_t i = 0; i < limits.size(); ++i) {
       const std::string where = "limits[" + std::to_string(i) + "]";
       const json& l = limits[i];
-      only_keys(l, {"id", "scenario", "set", "vary", "from", "to", "measure", "tol"}, path, where);
+      only_keys(l, {"id", "scenario", "set", "vary", "from", "to", "measure", "tol", "whole_runs"}, path, where);
       LimitSearch s;
       s.id = safe_id(text(l, "id", path, where, "limit" + std::to_string(i + 1)));
       s.scenario_path = text(l, "scenario", path, where);
@@ -234,6 +234,10 @@ Study load_study(const std::string& path) {
         if (!l.at("tol").is_number() || !(l.at("tol").get<double>() > 0.0))
           bad(path, where + ".tol", "expected a number > 0");
         s.tol = l.at("tol").get<double>();
+      }
+      if (l.contains("whole_runs")) {
+        if (!l.at("whole_runs").is_boolean()) bad(path, where + ".whole_runs", "expected true or false");
+        s.whole_runs = l.at("whole_runs").get<bool>();
       }
       st.limits.push_back(s);
     }
@@ -276,15 +280,18 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir,
     const Scenario s = scenario_of(base_dir, search.scenario_path, set);
     RunResult r;
     std::string failure;
+    RunOptions options;
+    if (!search.whole_runs) options.stop_when_crossed = static_cast<output::MeasureId>(mi);
     try {
-      r = run_scenario(s, {});
+      r = run_scenario(s, options);
     } catch (const RunFailed& f) {  // crossed before it failed: crossed; otherwise the search fails
       if (!f.partial.measures[static_cast<std::size_t>(mi)].crossed) throw;
       r = f.partial;
       failure = f.what();
     }
     const output::Measure& m = r.measures[static_cast<std::size_t>(mi)];
-    out.probes.push_back({v, m.peak, m.crossed || r.stats.derailment.occurred, failure});
+    out.probes.push_back({v, m.peak, m.crossed || r.stats.derailment.occurred, failure,
+                          r.stats.stopped ? std::optional<double>(m.peak_at_ft) : std::nullopt});
     if (on_probe) on_probe(out.probes.back());
     return out.probes.back().crossed;
   };
@@ -310,6 +317,7 @@ json limit_json(const LimitResult& r) {
   for (const auto& p : r.probes) {
     json probe = {{"value", p.value}, {"measure", p.measure}, {"crossed", p.crossed}};
     if (!p.failed_after_crossing.empty()) probe["failed_after_crossing"] = p.failed_after_crossing;
+    if (p.stopped_at_ft) probe["stopped_at_ft"] = *p.stopped_at_ft;
     probes.push_back(probe);
   }
   json set = json::object();
@@ -322,6 +330,7 @@ json limit_json(const LimitResult& r) {
           {"from", r.search.from},
           {"to", r.search.to},
           {"tol", r.search.tol},
+          {"whole_runs", r.search.whole_runs},
           {"critical_value", r.critical_value ? json(*r.critical_value) : json(nullptr)},
           {"bracket", {r.bracket_low, r.bracket_high}},
           {"note", r.note},
@@ -640,7 +649,8 @@ std::string limit_definition(const LimitSearch& l) {
               {"measure", l.measure},
               {"from", l.from},
               {"to", l.to},
-              {"tol", l.tol}}
+              {"tol", l.tol},
+              {"whole_runs", l.whole_runs}}
       .dump();
 }
 

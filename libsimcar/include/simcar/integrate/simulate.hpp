@@ -166,13 +166,19 @@ struct RunStats {
   long rejected_steps = 0;  ///< adaptive steps rejected by the error test or Newton
   long fallback_steps = 0;
   double simulated_time = 0;
+  bool stopped = false;  ///< the observer ended the run early by throwing StopRun
 };
+
+/// An observer may throw this to end the run after the sample it was given (a limit search's
+/// probe, once its measure is crossed): simulate() then returns the statistics so far, with
+/// RunStats::stopped set and simulated_time the sample's time.
+struct StopRun {};
 
 /// Integrates from x0 at t = 0 for `duration` s, calling `observe` at t = 0 and after every
 /// step (fixed step: every dt; adaptive: every accepted step, and at each multiple of
 /// Settings::output_interval at the interpolated state, in time order). Peaks and the
 /// derailment check therefore see every step. Ends early, with `derailment` set, when a wheel climbs past
-/// kDerailedOverlapIn. Throws NumericalError (with time, distance and the failing equation) when a solve fails or the
+/// kDerailedOverlapIn, or with `stopped` set when the observer throws StopRun. Throws NumericalError (with time, distance and the failing equation) when a solve fails or the
 /// state becomes non-finite or leaves the model's range.
 RunStats simulate(const model::Model& m, const Course& course, const Settings& s, double duration,
                   const model::State& x0, const Observer& observe);

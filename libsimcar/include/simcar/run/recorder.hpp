@@ -44,6 +44,8 @@ class Recorder {
   /// Peaks, measures and criteria into `summary`.
   void finish(RunSummary& summary) const;
   const model::State& last_state() const { return last_state_; }
+  /// The measures over the samples observed so far.
+  const output::MeasureTracker& measures() const { return measures_; }
 
  private:
   void write_row();  // row_values_ as a line of timeseries.csv

@@ -63,6 +63,10 @@ struct RunOptions {
   /// Called with every sample (every step of the reduced integrators) and its channels, for a
   /// program that wants the time histories without reading timeseries.csv.
   ChannelObserver observer;
+  /// Ends the run at the first sample at which this measure is crossed (stats.stopped): a
+  /// limit search needs no more of a probe than whether it crossed. Every peak and measure then
+  /// covers the run up to that sample only.
+  std::optional<output::MeasureId> stop_when_crossed;
 };
 
 /// A run's summary (what summary.json holds), with the state it ended in.

@@ -38,6 +38,10 @@ struct LimitSearch {
   std::string vary;
   double from = 0, to = 0, tol = 0.01;
   std::string measure;
+  /// Run every probe to its end. By default a probe stops at the first sample where its measure
+  /// is crossed (RunOptions::stop_when_crossed): the verdicts, hence the limit, are the same,
+  /// and a crossed probe's `measure` is its value there, not the whole run's peak.
+  bool whole_runs = false;
 };
 
 /// A sweep of one field (e.g. speed_mph) run up and then down, each run starting from the state
@@ -101,6 +105,9 @@ struct LimitProbe {
   /// The run failed (RunFailed) after its measure was crossed: the failure's message. The
   /// probe counts as crossed (the steps before the failure crossed it); "" for a whole run.
   std::string failed_after_crossing;
+  /// The probe stopped where its measure was first crossed (LimitSearch::whole_runs false), at
+  /// this distance of axle 1, ft; `measure` is the measure's value there.
+  std::optional<double> stopped_at_ft;
 };
 struct LimitResult {
   LimitSearch search;
