@@ -199,7 +199,7 @@ void whole_run(benchmark::State& state, const simcar::Scenario& s) {
   state.counters["jacobians"] = static_cast<double>(st.jacobians);
 }
 
-// the default run: `simcar run` with no arguments (the adaptive reduced-newton), in-process
+// the default run: `simcar run` with no arguments (reduced-newton at its fixed 0.5 ms), in-process
 void BM_SampleRunDefault(benchmark::State& state) { whole_run(state, sample()); }
 BENCHMARK(BM_SampleRunDefault)->Unit(benchmark::kMillisecond)->Iterations(3);
 // the adaptive reduced-newton (dt_s = 0) at its default tolerance
@@ -221,6 +221,16 @@ void BM_SampleRunAdaptiveProfileLaw(benchmark::State& state) {
   whole_run(state, s);
 }
 BENCHMARK(BM_SampleRunAdaptiveProfileLaw)->Unit(benchmark::kMillisecond)->Iterations(1);
+// the same run with its contact table already built: a study's or a limit search's later runs,
+// which share the table (contact::shared_contact_table); one untimed run builds it first
+void BM_SampleRunAdaptiveProfileLawTableBuilt(benchmark::State& state) {
+  simcar::Scenario s = sample();
+  s.dt_s = 0.0;
+  s.wheel_rail_law.law = simcar::WheelRailLaw::profile;
+  (void)simcar::run_scenario(s, {});
+  whole_run(state, s);
+}
+BENCHMARK(BM_SampleRunAdaptiveProfileLawTableBuilt)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_SampleRunMatched(benchmark::State& state, const char* integrator) {
   whole_run(state, at_matched(sample(), integrator));
