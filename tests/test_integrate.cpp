@@ -140,6 +140,40 @@ TEST_CASE("adaptive reduced-newton: the observer sees every output time and ever
   CHECK(static_cast<long>(times.size()) >= st.steps + 1);
 }
 
+TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends the run at its end",
+          "[integrate]") {
+  // Report run rock-10-14 meets a fold (no solution of the truck equations for any small
+  // step; run_adaptive's fixed-step fallback) at about 8.55 s. A run whose end falls less than
+  // one fixed step (0.5 ms) after the fold's onset once came back to the fold at the same t for
+  // ever (T/33 at 0.28 ms before its end). The fold's onset: the shortest run with a fallback.
+  const Scenario sc = load_scenario(std::string(SIMCAR_SOURCE_DIR) + "/examples/scenarios/report/rock-10-14.json",
+                                    {"readings.body_roll_inertia=\"centerplate\""});
+  const Prepared p(sc);
+  integrate::Settings set;
+  set.dt = 0.0;
+  const integrate::SteadyState steady = integrate::solve_steady(p.model, p.start_inputs());
+  double last = 0.0;
+  const auto run = [&](double duration) {
+    return integrate::simulate(p.model, p.course(), set, duration, steady.x,
+                               [&](const integrate::Sample& smp) { last = smp.time; });
+  };
+  double lo = 8.0, hi = 9.0;
+  REQUIRE(run(lo).fallback_steps == 0);
+  REQUIRE(run(hi).fallback_steps > 0);
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (run(mid).fallback_steps > 0 ? hi : lo) = mid;
+  }
+  for (double after : {1e-4, 3e-4}) {
+    const double duration = hi + after;
+    INFO("fold onset " << hi << " s, run to " << duration << " s");
+    const integrate::RunStats st = run(duration);
+    CHECK(st.fallback_steps == 1);  // the short last step, to the end
+    CHECK(st.simulated_time == Approx(duration).margin(1e-12));
+    CHECK(last == Approx(duration).margin(1e-12));
+  }
+}
+
 TEST_CASE("integrator settings: dt 0 is adaptive, a bad tolerance is an InputError naming it", "[integrate]") {
   CHECK(load_scenario("", {}).dt_s == 0.0005);  // the default stays the fixed step
   CHECK(load_scenario("", {"dt_s=0"}).dt_s == 0.0);

@@ -659,7 +659,13 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
   std::unique_ptr<NewtonStepper> fixed;
   double h = std::min(1e-3, h_max), t = 0.0;
   long next_output = 1;
+  double last_t = -1.0;  // where the loop last started a step, and how often in a row there
+  int stalled = 0;
   while (t < duration * (1.0 - 1e-14)) {
+    stalled = t == last_t ? stalled + 1 : 0;
+    last_t = t;
+    if (stalled > 100)  // a guard: every path below advances t
+      fail(course, t, "the adaptive step cannot advance: no step converges and the fixed-step fallback made no step");
     while (next_event < events.size() && events[next_event] <= t * (1.0 + 1e-14) + 1e-12) ++next_event;
     const double stop = next_event < events.size() ? std::min(events[next_event], duration) : duration;
     const double planned = std::min(h, h_max);
@@ -702,6 +708,18 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
         ++st.fallback_steps;
         t += kDefaultFixedStep;
         emit(t, x, in, fixed->data());
+      }
+      if (t + kDefaultFixedStep > duration && t < duration * (1.0 - 1e-14)) {
+        // less than a fixed step left: one step of what is left, to the end (without it the
+        // run would come back here at the same t for ever: T/33 did, 0.28 ms before its end)
+        NewtonStepper last(m, duration - t, s.newton);
+        last.start(x, input_vector(course.inputs(t)));
+        const track::Inputs in = course.inputs(duration);
+        last.step(course, t, x, input_vector(in), st);
+        ++st.steps;
+        ++st.fallback_steps;
+        t = duration;
+        emit(t, x, in, last.data());
       }
       if (s.output_interval > 0.0)
         while (next_output * s.output_interval <= t + 1e-12) ++next_output;
