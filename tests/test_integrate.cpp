@@ -140,8 +140,7 @@ TEST_CASE("adaptive reduced-newton: the observer sees every output time and ever
   CHECK(static_cast<long>(times.size()) >= st.steps + 1);
 }
 
-TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends the run at its end",
-          "[integrate]") {
+TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends the run at its end", "[integrate]") {
   // Report run rock-10-14 meets a fold (no solution of the truck equations for any small
   // step; run_adaptive's fixed-step fallback) at about 8.55 s. A run whose end falls less than
   // one fixed step (0.5 ms) after the fold's onset once came back to the fold at the same t for

@@ -242,7 +242,8 @@ TEST_CASE("a limit probe stopped where its measure is crossed gives the whole ru
   REQUIRE(stopped.critical_value);
   CHECK(*stopped.critical_value == *whole.critical_value);
   REQUIRE(stopped.probes.size() == whole.probes.size());
-  const double threshold = simcar::output::measure_table()[static_cast<std::size_t>(simcar::measure_index(s.measure))].threshold;
+  const double threshold =
+      simcar::output::measure_table()[static_cast<std::size_t>(simcar::measure_index(s.measure))].threshold;
   int stops = 0;
   for (std::size_t i = 0; i < whole.probes.size(); ++i) {
     const auto &w = whole.probes[i], &p = stopped.probes[i];

@@ -206,14 +206,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   Recorder recorder(prepared.model, prepared.wheel_rail, recording, csv.get(), options.observer,
                     h5 ? RowSink([&h5](const std::vector<double>& row) { h5->append(row.data()); }) : RowSink());
   try {
-    result.stats = integrate::simulate(prepared.model, course, integrator_settings(s, prepared, options),
-                                       (end - options.start_in) / prepared.speed, steady.x,
-                                       [&](const integrate::Sample& smp) {
-                                         recorder.observe(smp);
-                                         if (options.stop_when_crossed &&
-                                             recorder.measures()[*options.stop_when_crossed].crossed)
-                                           throw integrate::StopRun{};
-                                       });
+    result.stats =
+        integrate::simulate(prepared.model, course, integrator_settings(s, prepared, options),
+                            (end - options.start_in) / prepared.speed, steady.x, [&](const integrate::Sample& smp) {
+                              recorder.observe(smp);
+                              if (options.stop_when_crossed && recorder.measures()[*options.stop_when_crossed].crossed)
+                                throw integrate::StopRun{};
+                            });
   } catch (const NumericalError& e) {  // what the steps before the failure saw
     RunResult partial = result;
     recorder.finish(partial);

@@ -178,8 +178,8 @@ struct StopRun {};
 /// step (fixed step: every dt; adaptive: every accepted step, and at each multiple of
 /// Settings::output_interval at the interpolated state, in time order). Peaks and the
 /// derailment check therefore see every step. Ends early, with `derailment` set, when a wheel climbs past
-/// kDerailedOverlapIn, or with `stopped` set when the observer throws StopRun. Throws NumericalError (with time, distance and the failing equation) when a solve fails or the
-/// state becomes non-finite or leaves the model's range.
+/// kDerailedOverlapIn, or with `stopped` set when the observer throws StopRun. Throws NumericalError (with time,
+/// distance and the failing equation) when a solve fails or the state becomes non-finite or leaves the model's range.
 RunStats simulate(const model::Model& m, const Course& course, const Settings& s, double duration,
                   const model::State& x0, const Observer& observe);
 
