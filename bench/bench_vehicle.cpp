@@ -214,19 +214,18 @@ BENCHMARK(BM_SampleRunAdaptive)->Unit(benchmark::kMillisecond)->Iterations(3);
 // AAR-1B new wheel on 132RE rail; docs/contact.md), its one run building the contact table, beside
 // BM_SampleRunAdaptive (the approximate law, the same settings); timed at the adaptive step
 // only (it also runs at the fixed step since the law's continuity fix, docs/contact.md).
-void BM_SampleRunAdaptiveProfileLaw(benchmark::State& state) {
+simcar::Scenario sample_profile_law_adaptive() {
   simcar::Scenario s = sample();
   s.dt_s = 0.0;
   s.wheel_rail_law.law = simcar::WheelRailLaw::profile;
-  whole_run(state, s);
+  return s;
 }
+void BM_SampleRunAdaptiveProfileLaw(benchmark::State& state) { whole_run(state, sample_profile_law_adaptive()); }
 BENCHMARK(BM_SampleRunAdaptiveProfileLaw)->Unit(benchmark::kMillisecond)->Iterations(1);
 // the same run with its contact table already built: a study's or a limit search's later runs,
 // which share the table (contact::shared_contact_table); one untimed run builds it first
 void BM_SampleRunAdaptiveProfileLawTableBuilt(benchmark::State& state) {
-  simcar::Scenario s = sample();
-  s.dt_s = 0.0;
-  s.wheel_rail_law.law = simcar::WheelRailLaw::profile;
+  const simcar::Scenario s = sample_profile_law_adaptive();
   (void)simcar::run_scenario(s, {});
   whole_run(state, s);
 }

@@ -1,11 +1,9 @@
 // simcar contact-table: the contact geometry of two profiles (contact/geometry.hpp); DIR/contact.csv.
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <memory>
 
 #include "../cli.hpp"
-#include "simcar/io/files.hpp"
 #include "simcar/simcar.hpp"
 
 namespace simcar::cli {

@@ -1,12 +1,10 @@
 // simcar curve: steady curving forces per axle, solved as an equilibrium (steady_curving); DIR/curve.csv.
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <sstream>
 
 #include "../cli.hpp"
-#include "simcar/io/files.hpp"
 #include "simcar/simcar.hpp"
 
 namespace simcar::cli {

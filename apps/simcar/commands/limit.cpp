@@ -2,11 +2,9 @@
 // (find_limit, run/study.hpp); DIR/limit.json.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "../cli.hpp"
-#include "simcar/io/files.hpp"
 #include "simcar/simcar.hpp"
 
 namespace simcar::cli {

@@ -2,14 +2,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "../cli.hpp"
-#include "simcar/io/files.hpp"
 #include "simcar/simcar.hpp"
 
 namespace simcar::cli {

@@ -1,11 +1,9 @@
 // simcar track-check: the track of a scenario against 49 CFR 213 (track/part213.hpp); DIR/exceptions.json.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "../cli.hpp"
-#include "simcar/io/files.hpp"
 #include "simcar/simcar.hpp"
 
 namespace simcar::cli {

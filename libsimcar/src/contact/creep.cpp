@@ -45,7 +45,7 @@ CreepForce fastsim(const Ellipse& e, double normal, double mu, double shear_modu
       double qx = px - (xi / l1 - phi * y / l3) * h;
       double qy = py - (eta / l2 + phi * xs / l3) * h;
       const double bound = mu * p0 * std::max(0.0, bound_y - (xm / a) * (xm / a));
-      const double q = std::sqrt(qx * qx + qy * qy);  // not std::hypot: no overflow to guard, and cheaper
+      const double q = magnitude(qx, qy);
       if (q > bound) {  // slip: traction on the bound, in the direction of the adhesion traction
         const double s = q > 0.0 ? bound / q : 0.0;
         qx *= s;

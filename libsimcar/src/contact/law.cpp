@@ -1,5 +1,3 @@
-
-
 // The profile-based wheel/rail law (contact/law.hpp).
 #include "simcar/contact/law.hpp"
 
@@ -71,24 +69,28 @@ void split_load(const Slots& sl, double v, const double* tau, double s, double f
   const int i = p[flange].gap < p[tread].gap ? flange : tread;
   const int j = 1 - i;
   const double q = v / c[i];
-  double d = p[i].gap + std::cbrt(q * q);  // the approach with slot i alone
-  if (p[j].gap >= d) {
+  const double alone = std::cbrt(q * q);  // D - g_i with slot i alone
+  const double d_up = p[i].gap + alone;
+  if (p[j].gap >= d_up) {
     n[i] = v / e[i];
-    n13[i] = std::sqrt(r[i] * (d - p[i].gap));
-    if (start) *start = d;
+    n13[i] = std::sqrt(r[i] * alone);
+    if (start) *start = d_up;
     return;
   }
   // both touch: Newton on the convex, increasing h(D) = sum c_k (D - g_k)_+^(3/2) - V, whose
-  // root lies between d_lo (both slots at the larger gap) and d_up (slot i alone). From d_lo
-  // (the first step overshoots to the right of the root, by the convexity; steps are kept
-  // below d_up) or from `start` inside the bounds, it stops once a step is below 1e-8 of the
-  // approach (the next would be below 1e-16). On the profile-law sample run (2.5 million
-  // two-slot solves) this takes 4.3 evaluations of h a solve; from d_up, to |h| <= 1e-13 V
-  // as before, it took 6.3
-  const double d_up = d;
-  const double d_lo = p[j].gap + std::cbrt(q * q * (c[i] / (c[i] + c[j])) * (c[i] / (c[i] + c[j])));
-  d = d_lo;
-  if (start && *start > d_lo && *start < d_up) d = *start;
+  // root lies between g_j and d_up (slot i alone), above d_lo (both slots at the larger gap).
+  // From `start` when it lies in (g_j, d_up), otherwise from d_lo (a start left of the root
+  // overshoots to its right in the first step, by the convexity; steps are kept below d_up),
+  // it stops once a step is below 1e-8 of the approach (the next would be below 1e-16). On
+  // the profile-law sample run (2.5 million two-slot solves) this takes 4.3 evaluations of h a
+  // solve; from d_up, to |h| <= 1e-13 V as before, it took 6.3
+  double d;
+  if (start && *start > p[j].gap && *start < d_up) {
+    d = *start;
+  } else {
+    const double share = c[i] / (c[i] + c[j]);
+    d = p[j].gap + alone * std::cbrt(share * share);  // d_lo
+  }
   for (int it = 0; it < 30; ++it) {
     double h = -v, dh = 0.0;
     for (int k = 0; k < 2; ++k) {
@@ -173,7 +175,7 @@ void evaluate_side(const ProfileLaw& law, int side, double q, double load, const
   const Slots sl(r.row.point[side]);
   const double s = side == left ? 1.0 : -1.0;
   double tau[2] = {0.0, 0.0};
-  double approach = 0.0;
+  double approach = std::numeric_limits<double>::quiet_NaN();  // no start for the first pass
   split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &approach);
   for (int k = 0; k < 2; ++k) {
     if (r.normal[k] <= 0.0) continue;

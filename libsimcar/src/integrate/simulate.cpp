@@ -116,22 +116,24 @@ struct Emitter {
     const track::Inputs in = course.inputs(t);
     check(t, x);
     model::evaluate(m, x, input_vector(in), d);
-    require_small_motion(course, t, d);
-    last_time = t;
-    observe(Sample{t, course.distance(t), x, d, in});
-    check_derailment(course, t, d);
+    observe_evaluated(t, x, in, d);
   }
   // for an integrator that has just evaluated the model at (t, x) itself
   void operator()(double t, const State& x, const track::Inputs& in, const model::Data& evaluated) {
     check(t, x);
+    observe_evaluated(t, x, in, evaluated);
+  }
+
+ private:
+  void check(double t, const State& x) const {
+    require_finite(course, t, x);
+    require_physical(course, t, x);
+  }
+  void observe_evaluated(double t, const State& x, const track::Inputs& in, const model::Data& evaluated) {
     require_small_motion(course, t, evaluated);
     last_time = t;
     observe(Sample{t, course.distance(t), x, evaluated, in});
     check_derailment(course, t, evaluated);
-  }
-  void check(double t, const State& x) const {
-    require_finite(course, t, x);
-    require_physical(course, t, x);
   }
 };
 
@@ -659,13 +661,7 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
   std::unique_ptr<NewtonStepper> fixed;
   double h = std::min(1e-3, h_max), t = 0.0;
   long next_output = 1;
-  double last_t = -1.0;  // where the loop last started a step, and how often in a row there
-  int stalled = 0;
   while (t < duration * (1.0 - 1e-14)) {
-    stalled = t == last_t ? stalled + 1 : 0;
-    last_t = t;
-    if (stalled > 100)  // a guard: every path below advances t
-      fail(course, t, "the adaptive step cannot advance: no step converges and the fixed-step fallback made no step");
     while (next_event < events.size() && events[next_event] <= t * (1.0 + 1e-14) + 1e-12) ++next_event;
     const double stop = next_event < events.size() ? std::min(events[next_event], duration) : duration;
     const double planned = std::min(h, h_max);
@@ -700,26 +696,23 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
       // backward Euler on the truck displacements steps over it, then TR-BDF2 again
       if (!fixed) fixed = std::make_unique<NewtonStepper>(m, kDefaultFixedStep, s.newton);
       State x = stepper.state();
-      fixed->start(x, input_vector(course.inputs(t)));
-      for (int i = 0; i < kFallbackRun && t + kDefaultFixedStep <= duration; ++i) {
-        const track::Inputs in = course.inputs(t + kDefaultFixedStep);
-        fixed->step(course, t, x, input_vector(in), st);
+      const auto fallback_step = [&](NewtonStepper& by, double t1) {  // `by` started at (t, x)
+        const track::Inputs in = course.inputs(t1);
+        by.step(course, t, x, input_vector(in), st);
         ++st.steps;
         ++st.fallback_steps;
-        t += kDefaultFixedStep;
-        emit(t, x, in, fixed->data());
-      }
+        t = t1;
+        emit(t, x, in, by.data());
+      };
+      fixed->start(x, input_vector(course.inputs(t)));
+      for (int i = 0; i < kFallbackRun && t + kDefaultFixedStep <= duration; ++i)
+        fallback_step(*fixed, t + kDefaultFixedStep);
       if (t + kDefaultFixedStep > duration && t < duration * (1.0 - 1e-14)) {
         // less than a fixed step left: one step of what is left, to the end (without it the
         // run would come back here at the same t for ever: T/33 did, 0.28 ms before its end)
         NewtonStepper last(m, duration - t, s.newton);
         last.start(x, input_vector(course.inputs(t)));
-        const track::Inputs in = course.inputs(duration);
-        last.step(course, t, x, input_vector(in), st);
-        ++st.steps;
-        ++st.fallback_steps;
-        t = duration;
-        emit(t, x, in, last.data());
+        fallback_step(last, duration);
       }
       if (s.output_interval > 0.0)
         while (next_output * s.output_interval <= t + 1e-12) ++next_output;

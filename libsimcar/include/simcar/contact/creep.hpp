@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "simcar/contact/hertz.hpp"
+#include "simcar/core/math.hpp"
 
 namespace simcar::contact {
 
@@ -43,9 +44,7 @@ inline CreepForce linear_creep(const Ellipse& e, double shear_modulus, const Kal
 /// |F| = mu N (beta - beta^2/3 + beta^3/27) for beta < 3, mu N beyond; direction of F_lin.
 /// It equals the exact strip solution of Kalker's simplified theory, 1 - (1 - beta/3)^3.
 inline CreepForce cubic_saturation(const CreepForce& lin, double mu_normal) {
-  // sqrt of the sum of squares, not std::hypot (8 % of a profile-law run, for an overflow guard
-  // that forces of at most 1e150 lb do not need)
-  const double f = std::sqrt(lin.fx * lin.fx + lin.fy * lin.fy);
+  const double f = magnitude(lin.fx, lin.fy);
   if (f <= 0.0 || mu_normal <= 0.0) return {0.0, 0.0, 0.0};
   const double beta = f / mu_normal;
   const double ratio = beta < 3.0 ? 1.0 - beta / 3.0 + beta * beta / 27.0 : 1.0 / beta;  // |F| / |F_lin|

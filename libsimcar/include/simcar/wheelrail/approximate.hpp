@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 
+#include "simcar/core/math.hpp"
 #include "simcar/params/vehicle.hpp"
 #include "simcar/params/wheelrail.hpp"
 
@@ -108,11 +109,8 @@ inline Creepage tread_creepage(const Law& law, double y, double psi, double y_do
 
 /// Share of the slip in direction `own`: |own| / sqrt(own^2 + other^2), the |C_y| or |C_x|
 /// of §3.3.1/§3.3.2 (1 when both creepages vanish, where the force it bounds is zero anyway).
-/// The root of the sum of squares, not std::hypot: a creepage is far from overflow, and below
-/// 1e-154 (where the squares underflow to 0) the force the cosine bounds is zero to roundoff;
-/// hypot took 8 % of a run.
 inline double direction_cosine(double own, double other) {
-  const double n = std::sqrt(own * own + other * other);
+  const double n = magnitude(own, other);
   return n > 0.0 ? std::min(1.0, std::fabs(own) / n) : 1.0;
 }
 
