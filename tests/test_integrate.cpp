@@ -64,10 +64,11 @@ constexpr double kConvergedDt = 1e-4;
 TEST_CASE("report accuracy: the adaptive run's verdicts are the fixed step's on report runs", "[report][integrate]") {
   // a CI sample of the report study: tangent and curved track, rocking, the edge runs whose
   // verdicts once changed with the step (5/10, 5/11, x/6); SIMCAR_ALL_REPORT_ACCURACY=1 takes
-  // every run of the study (docs/vehicle.md), where the adaptive step is known to fail on T/32
-  // (it diverges at 469 ft) and not to finish T/33 in reasonable time: not yet the default. The peaks of every channel
-  // are NOT all within 1 % at the default tolerance (docs/performance.md): that is why the adaptive step is not the
-  // scenarios' default yet; the lead outer wheel's peak force is checked on the sample run below.
+  // every run of the study (docs/vehicle.md; all 140 pass at the default tolerance, but at
+  // other tolerances an edge run can diverge at a fold: docs/performance.md). The peaks of
+  // every channel are NOT all within 1 % at the default tolerance (docs/performance.md): that
+  // is why the adaptive step is not the scenarios' default yet; the lead outer wheel's peak
+  // force is checked on the sample run below.
   const bool all = std::getenv("SIMCAR_ALL_REPORT_ACCURACY") != nullptr;
   const std::vector<std::string> sample{"10-1", "15-3", "C-5", "5-10", "5-11", "x-6", "rock-10-16"};
   const Study study = load_study(kStudy);
@@ -141,11 +142,12 @@ TEST_CASE("adaptive reduced-newton: the observer sees every output time and ever
 }
 
 TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends the run at its end", "[integrate]") {
-  // Report run rock-10-14 meets a fold (no solution of the truck equations for any small
-  // step; run_adaptive's fixed-step fallback) at about 8.55 s. A run whose end falls less than
-  // one fixed step (0.5 ms) after the fold's onset once came back to the fold at the same t for
-  // ever (T/33 at 0.28 ms before its end). The fold's onset: the shortest run with a fallback.
-  const Scenario sc = load_scenario(std::string(SIMCAR_SOURCE_DIR) + "/examples/scenarios/report/rock-10-14.json",
+  // Report run rock-10-22 meets folds (no solution of the truck equations for any small step;
+  // run_adaptive's fixed-step fallback), 7 of them at the default tolerance. A run whose end falls less than one fixed
+  // step (0.5 ms) after the fold's onset once came back to the fold at the same t for ever (T/33
+  // at 0.28 ms before its end). The fold's onset: the shortest run with a fallback, by
+  // bisection over the whole run (where the fold falls depends on the adaptive step's path).
+  const Scenario sc = load_scenario(std::string(SIMCAR_SOURCE_DIR) + "/examples/scenarios/report/rock-10-22.json",
                                     {"readings.body_roll_inertia=\"centerplate\""});
   const Prepared p(sc);
   integrate::Settings set;
@@ -156,10 +158,10 @@ TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends
     return integrate::simulate(p.model, p.course(), set, duration, steady.x,
                                [&](const integrate::Sample& smp) { last = smp.time; });
   };
-  double lo = 8.0, hi = 9.0;
+  double lo = 0.5, hi = run_end_in(sc, p.geometry) / p.speed;
   REQUIRE(run(lo).fallback_steps == 0);
   REQUIRE(run(hi).fallback_steps > 0);
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
     (run(mid).fallback_steps > 0 ? hi : lo) = mid;
   }

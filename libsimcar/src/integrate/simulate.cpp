@@ -379,8 +379,18 @@ RunStats run_reduced_newton(const model::Model& m, const Course& course, const S
 //
 // Both implicit stages have the same Newton matrix N = [I - d h J_f on the differential rows;
 // dQ_t/dz on the truck rows], factorised once per step size; J_f, the model Jacobian, is kept
-// across steps and step sizes (it does not depend on h) and formed again only when a stage's
-// Newton iteration fails to converge with it.
+// across steps and step sizes (it does not depend on h) and formed again, at the iterate, when
+// a stage's Newton iteration contracts slowly with it (an element changed segment), once a
+// stage; if the iteration still does not converge, the step is retried with a full Newton.
+// The iteration stops when the error it leaves, estimated from its contraction rate (Hairer &
+// Wanner's eta), is below NewtonOptions::stage_tolerance of the weights; the last update is
+// then not evaluated. Predictors: the first stage's from the last step's interpolant
+// (below), extrapolated; the second stage's, on the differential states, the quadratic
+// through x_0 with slope x_0' and the first stage's value, and on the algebraic ones the line
+// through x_0 and the first stage's. (Explicit Euler and a line, before: on the sample run
+// 1.6 times the model evaluations of the reduced model, 1.1 times the full model's. With the
+// old test, every update below 0.05 of the weights and evaluated, and no refresh, the
+// evaluations were 2.7 and 2.2 times today's.)
 //
 // Error: est = N^-1 h sum (b - b^)_j K_j (the filtered estimate of Hosea & Shampine, which stays
 // bounded on stiff components), measured on the 24 differential states in the max norm over
@@ -421,6 +431,8 @@ class TrBdf2 {
 
   void start(const State& x0, const InputVector& u0, RunStats& st) {
     x_ = x0;
+    eta_ = 1.0;
+    have_history_ = false;
     jacobian(x_, u0, st);
     rates(x_, u0, k1_);
     ++st.evaluations;
@@ -448,6 +460,7 @@ class TrBdf2 {
           base2[i] = x_[i] + h * kD * k1_[i];
           y2[i] = x_[i] + kGamma * h * k1_[i];
         }
+      if (have_history_ && last_inertia_ == inertia) y2 = interpolate(1.0 + kGamma * h / h_last_);  // predictor
       if (!stage(base2, kD * h, u2, inertia, full, y2, st)) continue;
       State k2 = State::Zero(), base3 = x_;
       for (int i = 0; i < kStates; ++i)
@@ -455,8 +468,11 @@ class TrBdf2 {
           k2[i] = (y2[i] - base2[i]) / (kD * h);
           base3[i] = x_[i] + h * kW * (k1_[i] + k2[i]);
         }
-      // stage 3: BDF2 to t + h, from the extrapolation of the first stage
+      // stage 3: BDF2 to t + h, from the extrapolation of the first stage (the class comment)
       State y3 = x_ + (y2 - x_) / kGamma;
+      for (int i = 0; i < kStates; ++i)
+        if (differential(i, inertia))
+          y3[i] = x_[i] + h * k1_[i] + (y2[i] - x_[i] - kGamma * h * k1_[i]) / (kGamma * kGamma);
       if (!stage(base3, kD * h, u3, inertia, full, y3, st)) continue;
       State k3 = State::Zero();
       for (int i = 0; i < kStates; ++i)
@@ -473,6 +489,7 @@ class TrBdf2 {
       if (err > 1.0) return false;
       // accepted: the end point, its rates (K3 of a stiffly accurate method is the end's x_1')
       x_prev_ = x_;
+      have_history_ = true;
       k_prev_ = k1_;
       last_inertia_ = inertia;
       v_mid_ = y2;
@@ -485,7 +502,6 @@ class TrBdf2 {
         k1_[2 * k] = x_[2 * k + 1];
         k1_[2 * k + 1] = d_.acceleration[k];
       }
-      fresh_jacobian_ = false;
       return true;
     }
     return false;
@@ -533,7 +549,6 @@ class TrBdf2 {
     model::jacobian(m_, z, u, d_, jac_, s_.newton.fd_step);
     ++st.evaluations;
     ++st.jacobians;
-    fresh_jacobian_ = true;
     have_lu_ = false;
   }
 
@@ -572,7 +587,13 @@ class TrBdf2 {
   // changes segment during the iteration; false if it does not converge
   bool stage(const State& base, double hd, const InputVector& u, bool inertia, bool full, State& z, RunStats& st) {
     const auto norm = [&](const State& r) { return r.cwiseQuotient(weight_).norm(); };
+    const double kappa = s_.newton.stage_tolerance;
     double previous = std::numeric_limits<double>::infinity();
+    // eta: the iteration's error after an update is about eta times the update (Hairer &
+    // Wanner 1996, IV.8, eq. 8.10: eta = theta / (1 - theta), theta the contraction); before the
+    // first update known only from the last stage's, so taken as max(eta_, eps)^0.8
+    double eta = std::pow(std::max(eta_, 1e-16), 0.8);
+    bool refreshed = false;
     State r = residual(base, hd, u, inertia, z, st);
     for (int it = 0; it < s_.newton.max_iterations; ++it) {
       if (full) {
@@ -581,22 +602,52 @@ class TrBdf2 {
       }
       State dz = lu_.solve(-r);
       if (!dz.allFinite()) return false;
+      const double size = dz.cwiseAbs().cwiseQuotient(weight_).maxCoeff();
+      if (!full) {
+        if (it > 0) {
+          const double theta = size / previous;
+          if (theta > s_.newton.refresh_contraction && !refreshed) {
+            // slow or diverging: the kept Jacobian is of another segment of some element; once
+            // a stage, form it afresh at this iterate and go on from here
+            refreshed = true;
+            jacobian(z, u, st);
+            factor(hd, inertia, st);
+            previous = std::numeric_limits<double>::infinity();
+            eta = 1.0;
+            it = -1;
+            continue;
+          }
+          if (theta > s_.newton.max_contraction) return false;
+          eta = theta / (1.0 - theta);
+          // what is left after the remaining iterations would still be too large: give up now
+          if (std::pow(theta, s_.newton.max_iterations - 1 - it) * eta * size > kappa) return false;
+        }
+        // converged (a first update is trusted on the last stage's rate only if within the
+        // weights): this update is the last, and is not evaluated
+        if (eta * size <= kappa && size <= 1.0) {
+          z += dz;
+          eta_ = eta;
+          return true;
+        }
+        z += dz;
+        r = residual(base, hd, u, inertia, z, st);
+        previous = size;
+        continue;
+      }
       State zt = z + dz;
       State rt = residual(base, hd, u, inertia, zt, st);
-      if (full) {
-        const double r0 = norm(r);
-        for (int b = 0; b < s_.newton.max_backtracks && !(norm(rt) <= r0); ++b) {
-          dz *= 0.5;
-          zt = z + dz;
-          rt = residual(base, hd, u, inertia, zt, st);
-        }
+      const double r0 = norm(r);
+      for (int b = 0; b < s_.newton.max_backtracks && !(norm(rt) <= r0); ++b) {
+        dz *= 0.5;
+        zt = z + dz;
+        rt = residual(base, hd, u, inertia, zt, st);
       }
       z = zt;
       r = rt;
-      const double size = dz.cwiseAbs().cwiseQuotient(weight_).maxCoeff();
-      if (size <= s_.newton.stage_tolerance) return true;
-      if (!full && it > 0 && size > s_.newton.max_contraction * previous) return false;
-      previous = size;
+      if (dz.cwiseAbs().cwiseQuotient(weight_).maxCoeff() <= kappa) {
+        eta_ = 1.0;
+        return true;
+      }
     }
     return false;
   }
@@ -612,7 +663,8 @@ class TrBdf2 {
   State floor_, peak_, weight_;
   Coords scale_;
   Eigen::Matrix<double, kStates, kStates> jac_ = Eigen::Matrix<double, kStates, kStates>::Zero();
-  bool fresh_jacobian_ = false;
+  bool have_history_ = false;
+  double eta_ = 1.0;  // the last converged stage's eta (stage())
   // (an inverse, as NewtonStepper keeps, does not pay here: it costs as much as 19 LU solves,
   // and the step size, hence N, changes every few steps)
   Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
@@ -731,11 +783,18 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
       }
     t = t1;
     emit(t, stepper.state(), stepper.end_inputs(), stepper.data());
-    // the next step from the error estimate; within [1, 1.2] of this one it stays (same LU);
-    // no growth straight after a rejection; a step shortened to end at a stop leaves h as it was
+    // the next step from the error estimate; no growth straight after a rejection; a step
+    // shortened to end at a stop leaves h as it was. Otherwise the step stays as it is (the same
+    // Newton matrix, no new factorisation) while the ratio is within [1, 1.2] (Hairer's band)
+    // on the reduced model, and unless it is at least 2 on the full model (an accepted step's
+    // ratio is >= 0.9, so there a step shrinks only by a rejection): on the sample run that took
+    // 0.57 times the factorisations and 0.75 times the rejections, 12 % less CPU time. (On the
+    // reduced model the wider band let more edge runs diverge at folds: 3 report runs failed
+    // over 7 tolerances from 4e-4 to 3e-3, against 1 with Hairer's band.)
+    const double lower = full_model ? 0.0 : 1.0, upper = full_model ? 2.0 : 1.2;
     double ratio = err > 0.0 ? std::min(4.0, std::max(0.2, 0.9 * std::pow(err, -1.0 / 3.0))) : 4.0;
     if (rejected) ratio = std::min(ratio, 1.0);
-    if (!(clipped && !rejected && ratio >= 1.0)) h = ratio < 1.0 || ratio > 1.2 ? step * ratio : step;
+    if (!(clipped && !rejected && ratio >= 1.0)) h = ratio < lower || ratio > upper ? step * ratio : step;
   }
   st.simulated_time = t;
   return st;

@@ -74,10 +74,15 @@ struct NewtonOptions {
   double fd_step = 1e-7;
   /// A Newton matrix whose reciprocal condition estimate is below this is treated as singular.
   double min_rcond = 1e-15;
-  /// Adaptive: a stage's Newton iteration has converged when its update is below this fraction
-  /// of the error weights (the tolerance's scale of each state).
+  /// Adaptive: a stage's Newton iteration has converged when the error it leaves, estimated
+  /// from its contraction (eta times the last update, simulate.cpp), is below this fraction of
+  /// the error weights (the tolerance's scale of each state).
   double stage_tolerance = 0.05;
-  /// Adaptive: the iteration is abandoned when an update shrinks by less than this factor.
+  /// Adaptive: when an update shrinks by less than this factor, the Jacobian is formed afresh
+  /// at the iterate (once a stage) and the iteration goes on with it.
+  double refresh_contraction = 0.5;
+  /// Adaptive: the iteration is abandoned when an update shrinks by less than this factor
+  /// (after the refresh).
   double max_contraction = 0.9;
 };
 
