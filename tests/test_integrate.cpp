@@ -269,7 +269,7 @@ TEST_CASE("full-implicit: converges on Dormand-Prince as the tolerance tightens"
     previous_error = e;
     previous_steps = r.stats.steps;
   }
-  CHECK(previous_error <= 5e-4);  // measured 0.012 % at 1e-4
+  CHECK(previous_error <= 5e-4);  // measured 0.005 % at 1e-4 (0.012 % before the Newton test of stage())
 }
 
 TEST_CASE("report accuracy: full-implicit's peaks within 1 % of Dormand-Prince on report runs", "[report][integrate]") {

@@ -789,8 +789,8 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
     // on the reduced model, and unless it is at least 2 on the full model (an accepted step's
     // ratio is >= 0.9, so there a step shrinks only by a rejection): on the sample run that took
     // 0.57 times the factorisations and 0.75 times the rejections, 12 % less CPU time. (On the
-    // reduced model the wider band let more edge runs diverge at folds: 3 report runs failed
-    // over 7 tolerances from 4e-4 to 3e-3, against 1 with Hairer's band.)
+    // reduced model the wider band let edge runs diverge at folds: T/33 at tolerances 1e-3
+    // and 2e-3, where with Hairer's band all 140 report runs finish.)
     const double lower = full_model ? 0.0 : 1.0, upper = full_model ? 2.0 : 1.2;
     double ratio = err > 0.0 ? std::min(4.0, std::max(0.2, 0.9 * std::pow(err, -1.0 / 3.0))) : 4.0;
     if (rejected) ratio = std::min(ratio, 1.0);
