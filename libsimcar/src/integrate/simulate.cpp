@@ -481,7 +481,7 @@ class TrBdf2 {
       State e = State::Zero();
       for (int i = 0; i < kStates; ++i)
         if (differential(i, inertia)) e[i] = h * (kE1 * k1_[i] + kE2 * k2[i] + kE3 * k3[i]);
-      const State ef = lu_.solve(e);
+      const State ef = solve(e);
       err = 0.0;
       for (int i = 0; i < kStates; ++i)
         if (differential(i, inertia)) err = std::max(err, std::fabs(ef[i]) / weight_[i]);
@@ -552,23 +552,49 @@ class TrBdf2 {
     have_lu_ = false;
   }
 
+  // N by its 16 x 16 Schur complement on the velocities. N's position rows are
+  // dq - hd dv = r_q exactly (x' = v there: model::jacobian's rows 2k are e_2k+1), so
+  // dq = r_q + hd dv, and the velocity rows (A = dv'/dq, B = dv'/dv, the rows of J_f) become
+  //   differential: (I - hd (B + hd A)) dv = r_v + hd A r_q,
+  //   algebraic (sigma_k = scale_k m_k, d(scale Q_k)/dz = sigma_k J_f row): sigma (B + hd A) dv
+  //   = r_v - sigma A r_q.
+  // The same solution as N's, by an LU of a quarter of the size: an eighth of the work to
+  // factorise, a quarter to solve (the 32 x 32 LU and its solves took a third of a
+  // full-implicit run).
   void factor(double hd, bool inertia, RunStats& st) {
     if (have_lu_ && hd == lu_hd_ && inertia == lu_inertia_) return;
-    Eigen::Matrix<double, kStates, kStates> n;
-    for (int i = 0; i < kStates; ++i) {
-      if (differential(i, inertia)) {
-        n.row(i) = -hd * jac_.row(i);
-        n(i, i) += 1.0;
-      } else {
-        const int k = i / 2;
-        n.row(i) = scale_[k] * m_.mass[k] * jac_.row(i);  // d (scale Q_k) / dz
+    Eigen::Matrix<double, kDof, kDof> schur;
+    for (int k = 0; k < kDof; ++k) {
+      const bool diff = differential(2 * k + 1, inertia);
+      const double sigma = diff ? 0.0 : scale_[k] * m_.mass[k];
+      for (int j = 0; j < kDof; ++j) {
+        const double a = jac_(2 * k + 1, 2 * j), g = jac_(2 * k + 1, 2 * j + 1) + hd * a;
+        schur(k, j) = diff ? -hd * g : sigma * g;
+        a_rq_(k, j) = diff ? hd * a : -sigma * a;
       }
+      if (diff) schur(k, k) += 1.0;
     }
-    lu_.compute(n);
+    lu_.compute(schur);
     ++st.factorizations;
     have_lu_ = true;
     lu_hd_ = hd;
     lu_inertia_ = inertia;
+  }
+
+  // N^-1 r by the Schur complement of factor()
+  State solve(const State& r) const {
+    Coords rq, rv;
+    for (int k = 0; k < kDof; ++k) {
+      rq[k] = r[2 * k];
+      rv[k] = r[2 * k + 1];
+    }
+    const Coords dv = lu_.solve(rv + a_rq_ * rq);
+    State out;
+    for (int k = 0; k < kDof; ++k) {
+      out[2 * k] = rq[k] + lu_hd_ * dv[k];
+      out[2 * k + 1] = dv[k];
+    }
+    return out;
   }
 
   // the stage residual: z - base - hd x'(z) on the differential rows, scale Q_t(z) on the others
@@ -600,7 +626,7 @@ class TrBdf2 {
         jacobian(z, u, st);
         factor(hd, inertia, st);
       }
-      State dz = lu_.solve(-r);
+      State dz = solve(-r);
       if (!dz.allFinite()) return false;
       const double size = dz.cwiseAbs().cwiseQuotient(weight_).maxCoeff();
       if (!full) {
@@ -620,7 +646,9 @@ class TrBdf2 {
           if (theta > s_.newton.max_contraction) return false;
           eta = theta / (1.0 - theta);
           // what is left after the remaining iterations would still be too large: give up now
-          if (std::pow(theta, s_.newton.max_iterations - 1 - it) * eta * size > kappa) return false;
+          double left = eta * size;
+          for (int k = it + 1; k < s_.newton.max_iterations && left > kappa; ++k) left *= theta;
+          if (left > kappa) return false;
         }
         // converged (a first update is trusted on the last stage's rate only if within the
         // weights): this update is the last, and is not evaluated
@@ -665,9 +693,11 @@ class TrBdf2 {
   Eigen::Matrix<double, kStates, kStates> jac_ = Eigen::Matrix<double, kStates, kStates>::Zero();
   bool have_history_ = false;
   double eta_ = 1.0;  // the last converged stage's eta (stage())
-  // (an inverse, as NewtonStepper keeps, does not pay here: it costs as much as 19 LU solves,
-  // and the step size, hence N, changes every few steps)
-  Eigen::PartialPivLU<Eigen::Matrix<double, kStates, kStates>> lu_;
+  // N, by its Schur complement on the velocities (factor()). (An inverse, as NewtonStepper
+  // keeps, did not pay here: it cost as much as 19 LU solves of the 32 x 32 N, and the step
+  // size, hence N, changes every few steps.)
+  Eigen::PartialPivLU<Eigen::Matrix<double, kDof, kDof>> lu_;
+  Eigen::Matrix<double, kDof, kDof> a_rq_;  // the r_q coefficients of the Schur right-hand side
   bool have_lu_ = false, lu_inertia_ = false;
   double lu_hd_ = 0;
 };
