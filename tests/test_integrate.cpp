@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "simcar/core/error.hpp"
+#include "simcar/integrate/newton_matrix.hpp"
 #include "simcar/integrate/simulate.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/model/vehicle.hpp"
@@ -186,6 +187,36 @@ TEST_CASE("integrator settings: dt 0 is adaptive, a bad tolerance is an InputErr
   Scenario s = load_scenario("", {"dt_s=0.002"});
   const RunResult r = run_scenario(s, {});
   CHECK(r.stats.steps == std::lround(r.stats.simulated_time / 0.002));
+}
+
+TEST_CASE("the stage Newton matrix by its Schur complement solves as the whole 32 x 32 one", "[integrate]") {
+  // a Jacobian of the model's structure (x' = v on every position row), dense velocity rows of
+  // mixed scales, and velocity rows differential, or algebraic (reduced-newton's trucks)
+  integrate::SchurNewtonMatrix::Matrix jac = integrate::SchurNewtonMatrix::Matrix::Zero();
+  for (int k = 0; k < model::kDof; ++k) {
+    jac(2 * k, 2 * k + 1) = 1.0;
+    for (int j = 0; j < model::kStates; ++j)
+      jac(2 * k + 1, j) = std::sin(0.37 * k + 1.3 * j + 0.2) * std::pow(10.0, (k + j) % 5 - 2);
+    jac(2 * k + 1, 2 * k) -= 4.0e4;      // stiff springs ...
+    jac(2 * k + 1, 2 * k + 1) -= 2.0e2;  // ... and dampers on the diagonal
+  }
+  model::State r;
+  for (int i = 0; i < model::kStates; ++i) r[i] = std::cos(0.91 * i + 0.5) * (i % 2 == 0 ? 0.01 : 1.0);
+  for (bool algebraic_trucks : {false, true}) {
+    integrate::SchurNewtonMatrix::Velocities sigma = integrate::SchurNewtonMatrix::Velocities::Zero();
+    if (algebraic_trucks)
+      for (int k = model::kBodyDof; k < model::kDof; ++k) sigma[k] = 1e-3 * (1.0 + 0.1 * k);
+    for (double hd : {1e-5, 1e-3, 3e-2}) {
+      INFO("hd " << hd << (algebraic_trucks ? ", algebraic trucks" : ", all differential"));
+      integrate::SchurNewtonMatrix n;
+      n.factor(jac, hd, sigma);
+      const model::State x = n.solve(r);
+      const integrate::SchurNewtonMatrix::Matrix dense = integrate::SchurNewtonMatrix::dense(jac, hd, sigma);
+      const model::State ref = dense.partialPivLu().solve(r);
+      CHECK((x - ref).cwiseAbs().maxCoeff() <= 1e-10 * ref.cwiseAbs().maxCoeff());
+      CHECK((dense * x - r).cwiseAbs().maxCoeff() <= 1e-10 * r.cwiseAbs().maxCoeff());
+    }
+  }
 }
 
 TEST_CASE("model::jacobian agrees with central differences of the whole model", "[integrate][model]") {

@@ -29,6 +29,7 @@
 #include "simcar/model/modes.hpp"
 #include "simcar/model/state.hpp"
 #include "simcar/model/vehicle.hpp"
+#include "simcar/integrate/newton_matrix.hpp"
 #include "simcar/integrate/simulate.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/output/channels.hpp"

@@ -14,6 +14,7 @@
 #include "simcar/core/error.hpp"
 #include "simcar/model/linear.hpp"
 #include "simcar/core/units.hpp"
+#include "simcar/integrate/newton_matrix.hpp"
 
 namespace simcar::integrate {
 
@@ -552,50 +553,21 @@ class TrBdf2 {
     have_lu_ = false;
   }
 
-  // N by its 16 x 16 Schur complement on the velocities. N's position rows are
-  // dq - hd dv = r_q exactly (x' = v there: model::jacobian's rows 2k are e_2k+1), so
-  // dq = r_q + hd dv, and the velocity rows (A = dv'/dq, B = dv'/dv, the rows of J_f) become
-  //   differential: (I - hd (B + hd A)) dv = r_v + hd A r_q,
-  //   algebraic (sigma_k = scale_k m_k, d(scale Q_k)/dz = sigma_k J_f row): sigma (B + hd A) dv
-  //   = r_v - sigma A r_q.
-  // The same solution as N's, by an LU of a quarter of the size: an eighth of the work to
-  // factorise, a quarter to solve (the 32 x 32 LU and its solves took a third of a
-  // full-implicit run).
+  // N by its 16 x 16 Schur complement on the velocities (integrate/newton_matrix.hpp: the
+  // 32 x 32 LU and its solves took a third of a full-implicit run)
   void factor(double hd, bool inertia, RunStats& st) {
     if (have_lu_ && hd == lu_hd_ && inertia == lu_inertia_) return;
-    Eigen::Matrix<double, kDof, kDof> schur;
-    for (int k = 0; k < kDof; ++k) {
-      const bool diff = differential(2 * k + 1, inertia);
-      const double sigma = diff ? 0.0 : scale_[k] * m_.mass[k];
-      for (int j = 0; j < kDof; ++j) {
-        const double a = jac_(2 * k + 1, 2 * j), g = jac_(2 * k + 1, 2 * j + 1) + hd * a;
-        schur(k, j) = diff ? -hd * g : sigma * g;
-        a_rq_(k, j) = diff ? hd * a : -sigma * a;
-      }
-      if (diff) schur(k, k) += 1.0;
-    }
-    lu_.compute(schur);
+    SchurNewtonMatrix::Velocities sigma;
+    for (int k = 0; k < kDof; ++k)
+      sigma[k] = differential(2 * k + 1, inertia) ? 0.0 : scale_[k] * m_.mass[k];  // d (scale Q_k) / dz
+    n_.factor(jac_, hd, sigma);
     ++st.factorizations;
     have_lu_ = true;
     lu_hd_ = hd;
     lu_inertia_ = inertia;
   }
 
-  // N^-1 r by the Schur complement of factor()
-  State solve(const State& r) const {
-    Coords rq, rv;
-    for (int k = 0; k < kDof; ++k) {
-      rq[k] = r[2 * k];
-      rv[k] = r[2 * k + 1];
-    }
-    const Coords dv = lu_.solve(rv + a_rq_ * rq);
-    State out;
-    for (int k = 0; k < kDof; ++k) {
-      out[2 * k] = rq[k] + lu_hd_ * dv[k];
-      out[2 * k + 1] = dv[k];
-    }
-    return out;
-  }
+  State solve(const State& r) const { return n_.solve(r); }
 
   // the stage residual: z - base - hd x'(z) on the differential rows, scale Q_t(z) on the others
   State residual(const State& base, double hd, const InputVector& u, bool inertia, const State& z, RunStats& st) {
@@ -696,8 +668,7 @@ class TrBdf2 {
   // N, by its Schur complement on the velocities (factor()). (An inverse, as NewtonStepper
   // keeps, did not pay here: it cost as much as 19 LU solves of the 32 x 32 N, and the step
   // size, hence N, changes every few steps.)
-  Eigen::PartialPivLU<Eigen::Matrix<double, kDof, kDof>> lu_;
-  Eigen::Matrix<double, kDof, kDof> a_rq_;  // the r_q coefficients of the Schur right-hand side
+  SchurNewtonMatrix n_;
   bool have_lu_ = false, lu_inertia_ = false;
   double lu_hd_ = 0;
 };
