@@ -143,8 +143,8 @@ TEST_CASE("adaptive reduced-newton: the observer sees every output time and ever
 }
 
 TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends the run at its end", "[integrate]") {
-  // Report run rock-10-22 meets folds (no solution of the truck equations for any small step;
-  // run_adaptive's fixed-step fallback), 7 of them at the default tolerance. A run whose end falls less than one fixed
+  // Report run rock-10-22 meets several folds (no solution of the truck equations for any
+  // small step; run_adaptive's fixed-step fallback) at the default tolerance. A run whose end falls less than one fixed
   // step (0.5 ms) after the fold's onset once came back to the fold at the same t for ever (T/33
   // at 0.28 ms before its end). The fold's onset: the shortest run with a fallback, by
   // bisection over the whole run (where the fold falls depends on the adaptive step's path).
