@@ -150,9 +150,14 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
 namespace {
 
 // One wheel at table shift q: normal loads (two passes of the vertical equilibrium), creep
-// forces, and its lateral force on the rail.
+// forces, and its lateral force on the rail. In two parts: the geometry and the first pass of
+// the load split (tau = 0), which do not depend on the wheelset's motion (load_side), and the
+// creep forces, the second pass and the force on the rail (creep_side). The first part at the
+// rigid position serves both the free-rolling omega and the first solve of each side.
 struct SideResult {
   ContactRow row;
+  double slope = 1;                                            // dyc/dy at q (load_side)
+  double approach = std::numeric_limits<double>::quiet_NaN();  // the first pass's approach
   double normal[2] = {0, 0};
   double n13[2] = {0, 0};  // normal^(1/3)
   double xi[2] = {0, 0}, eta[2] = {0, 0}, spin[2] = {0, 0}, fx[2] = {0, 0}, ft[2] = {0, 0};
@@ -160,7 +165,7 @@ struct SideResult {
   double flange_lateral = 0;  // of the flange slot, on the rail, outward
 };
 
-void evaluate_side(const ProfileLaw& law, int side, double q, double load, const Kinematics& kin0, SideResult& r) {
+void load_side(const ProfileLaw& law, int side, double q, double load, SideResult& r) {
   law.table->lookup(law.table->rail_level_shift(q), r.row);
   // dyc/dy, the rail-level rate of the lateral creepage: the map is piecewise linear, its slope
   // steps at every node (from 1.8 to 6.8 to 1.0 within 0.0001 in where the flange takes the
@@ -169,14 +174,19 @@ void evaluate_side(const ProfileLaw& law, int side, double q, double load, const
   // derivative to first order; on the treads, where the map is nearly straight, it hardly
   // differs)
   const double dq = law.table->rows()[1].y - law.table->rows()[0].y;
-  const double slope = (law.table->rail_level_shift(q + dq) - law.table->rail_level_shift(q - dq)) / (2.0 * dq);
+  r.slope = (law.table->rail_level_shift(q + dq) - law.table->rail_level_shift(q - dq)) / (2.0 * dq);
+  const double s = side == left ? 1.0 : -1.0;
+  const double tau[2] = {0.0, 0.0};
+  r.approach = std::numeric_limits<double>::quiet_NaN();  // no start for the first pass
+  split_load(Slots(r.row.point[side]), load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &r.approach);
+}
+
+void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& kin0, SideResult& r) {
   Kinematics kin = kin0;
-  kin.y_dot_over_v *= std::min(slope, 20.0);  // the rail-level rate, capped at the turning point
+  kin.y_dot_over_v *= std::min(r.slope, 20.0);  // the rail-level rate, capped at the turning point
   const Slots sl(r.row.point[side]);
   const double s = side == left ? 1.0 : -1.0;
   double tau[2] = {0.0, 0.0};
-  double approach = std::numeric_limits<double>::quiet_NaN();  // no start for the first pass
-  split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &approach);
   for (int k = 0; k < 2; ++k) {
     if (r.normal[k] <= 0.0) continue;
     contact_force(law, sl.p[k], sl.cos[k], s, r.normal[k], r.n13[k], kin, &r.xi[k], &r.eta[k], &r.spin[k], &r.fx[k],
@@ -185,6 +195,7 @@ void evaluate_side(const ProfileLaw& law, int side, double q, double load, const
   }
   // pass 2: the vertical equilibrium with the tangential forces (Nadal's balance), then the
   // creep forces at the corrected normal loads
+  double approach = r.approach;
   split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &approach);
   r.lateral = 0.0;
   r.flange_lateral = 0.0;
@@ -213,17 +224,15 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
   const double load[2] = {w.load_left, w.load_right};
   // free rolling: omega from the load-weighted radii of both wheels, at the rigid positions
   // and the geometric (tau = 0) load split
+  SideResult rigid[2];
   double rbar[2];
-  ContactRow rows0[2];
   for (int s = 0; s < 2; ++s) {
-    table.lookup(table.rail_level_shift(q0[s]), rows0[s]);
-    const ContactPoint* p = rows0[s].point[s];
-    const double tau[2] = {0.0, 0.0};
-    double n[2], n13[2];
-    split_load(Slots(p), load[s], tau, s == left ? 1.0 : -1.0, prm.equilibrium_floor, n, n13);
+    load_side(law, s, q0[s], load[s], rigid[s]);
+    const ContactPoint* p = rigid[s].row.point[s];
+    const double* n = rigid[s].normal;
     const double sum = n[0] + n[1];
-    rbar[s] =
-        sum > 0.0 ? (n[0] * p[0].radius + n[1] * p[1].radius) / sum : primary(rows0[s], static_cast<Side>(s)).radius;
+    rbar[s] = sum > 0.0 ? (n[0] * p[0].radius + n[1] * p[1].radius) / sum
+                        : primary(rigid[s].row, static_cast<Side>(s)).radius;
   }
   const double inv_v = 1.0 / w.speed;
   const Kinematics kin{2.0 / (rbar[0] + rbar[1]), w.y_dot * inv_v, w.psi, w.psi_dot * inv_v};
@@ -242,11 +251,13 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
     const double sg = s == left ? 1.0 : -1.0;  // the side's outward direction in y
     const double qs0 = sg * q0[s];             // the side's own shift, + toward its rail
     const double k_rail = prm.rail_lateral_stiffness;
-    evaluate_side(law, s, q0[s], load[s], k, r);
+    r = rigid[s];
+    creep_side(law, s, load[s], k, r);
     if (!(k_rail > 0.0 && r.flange_lateral > 0.0 && load[s] > 0.0)) return std::nan("");
     double at = qs0;  // where r was evaluated last
     const auto h = [&](double x) {
-      evaluate_side(law, s, sg * x, load[s], k, r);
+      load_side(law, s, sg * x, load[s], r);
+      creep_side(law, s, load[s], k, r);
       at = x;
       return x - qs0 + r.flange_lateral / k_rail;
     };
