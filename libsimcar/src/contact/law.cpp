@@ -45,6 +45,12 @@ struct Slots {
       sin[k] = std::sin(p[k].angle);
     }
   }
+  Slots(const ContactPoint* points, const double* c, const double* s) : p(points) {  // taken before
+    for (int k = 0; k < 2; ++k) {
+      cos[k] = c[k];
+      sin[k] = s[k];
+    }
+  }
 };
 
 // Elastic split of a wheel's vertical load V over its two slots (law.hpp): both see the
@@ -156,7 +162,8 @@ namespace {
 // rigid position serves both the free-rolling omega and the first solve of each side.
 struct SideResult {
   ContactRow row;
-  double slope = 1;                                            // dyc/dy at q (load_side)
+  double cos[2] = {1, 1}, sin[2] = {0, 0};  // of the side's slots' contact angles in `row` (load_side)
+  double slope = 1;                         // dyc/dy at q (load_side)
   double approach = std::numeric_limits<double>::quiet_NaN();  // the first pass's approach
   double normal[2] = {0, 0};
   double n13[2] = {0, 0};  // normal^(1/3)
@@ -178,13 +185,18 @@ void load_side(const ProfileLaw& law, int side, double q, double load, SideResul
   const double s = side == left ? 1.0 : -1.0;
   const double tau[2] = {0.0, 0.0};
   r.approach = std::numeric_limits<double>::quiet_NaN();  // no start for the first pass
-  split_load(Slots(r.row.point[side]), load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &r.approach);
+  const Slots sl(r.row.point[side]);
+  for (int k = 0; k < 2; ++k) {
+    r.cos[k] = sl.cos[k];
+    r.sin[k] = sl.sin[k];
+  }
+  split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &r.approach);
 }
 
 void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& kin0, SideResult& r) {
   Kinematics kin = kin0;
   kin.y_dot_over_v *= std::min(r.slope, 20.0);  // the rail-level rate, capped at the turning point
-  const Slots sl(r.row.point[side]);
+  const Slots sl(r.row.point[side], r.cos, r.sin);
   const double s = side == left ? 1.0 : -1.0;
   double tau[2] = {0.0, 0.0};
   for (int k = 0; k < 2; ++k) {
