@@ -188,6 +188,36 @@ TEST_CASE("symmetric profiles mirror exactly: delta r odd, angles swap, roll odd
   CHECK(t.flange_max_angle() * 180.0 / 3.14159265358979 == Approx(75.0).margin(0.2));
 }
 
+TEST_CASE("a one-side lookup is the whole row's lookup on that side (between rows and past the ends)",
+          "[contact][geometry]") {
+  const ContactTable& t = *aar_on_136();
+  const double step = t.rows()[1].y - t.rows()[0].y;
+  for (double y :
+       {t.y_min() - 0.1, t.y_min() + 0.37 * step, -0.3123, 0.0, 0.2871, t.y_max() - 0.61 * step, t.y_max() + 1.0}) {
+    const ContactRow whole = t.at(y);
+    for (Side side : {left, right}) {
+      INFO("y " << y << " side " << side);
+      ContactRow one;
+      t.lookup(y, side, one);
+      CHECK(one.y == whole.y);
+      CHECK(one.roll == whole.roll);
+      CHECK(one.height == whole.height);
+      CHECK(one.droll_dy == whole.droll_dy);
+      for (int k = 0; k < 2; ++k) {
+        const ContactPoint &a = one.point[side][k], &b = whole.point[side][k];
+        CHECK(a.gap == b.gap);
+        CHECK(a.angle == b.angle);
+        CHECK(a.radius == b.radius);
+        CHECK(a.lateral == b.lateral);
+        CHECK(a.approach_coef == b.approach_coef);
+        CHECK(a.c23 == b.c23);
+        CHECK(a.sin_axle_angle == b.sin_axle_angle);
+        CHECK(one.point[1 - side][k].gap == 0.0);  // the other side untouched (as constructed)
+      }
+    }
+  }
+}
+
 TEST_CASE("the contact CSV has the required columns and one line per row", "[contact][geometry]") {
   const ContactTable& t = *aar_on_136();
   const std::string csv = contact_table_csv(t);

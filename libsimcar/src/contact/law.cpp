@@ -173,7 +173,7 @@ struct SideResult {
 };
 
 void load_side(const ProfileLaw& law, int side, double q, double load, SideResult& r) {
-  law.table->lookup(law.table->rail_level_shift(q), r.row);
+  law.table->lookup(law.table->rail_level_shift(q), static_cast<Side>(side), r.row);
   // dyc/dy, the rail-level rate of the lateral creepage: the map is piecewise linear, its slope
   // steps at every node (from 1.8 to 6.8 to 1.0 within 0.0001 in where the flange takes the
   // contact on AAR-1B/136RE), and a step in it is a step in the lateral creep force at any

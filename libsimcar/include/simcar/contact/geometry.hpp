@@ -111,6 +111,9 @@ class ContactTable {
   double rail_level_shift(double axle_y, double* slope = nullptr) const;
   /// Row interpolated linearly at the rail-level shift yc (clamped to the table's range).
   void lookup(double y, ContactRow& out) const;
+  /// The same, with only the points of `side` (the row's own fields and point[side]; the other
+  /// side's points are left as they were): half the interpolation, for a law that needs one side.
+  void lookup(double y, Side side, ContactRow& out) const;
   ContactRow at(double y) const {
     ContactRow r;
     lookup(y, r);

@@ -109,7 +109,8 @@ struct ContactDetail {
   double normal[2][2] = {};
   double xi[2][2] = {}, eta[2][2] = {}, spin[2][2] = {};
   double fx[2][2] = {}, ft[2][2] = {};  ///< creep force on the wheel: longitudinal, along t
-  ContactRow row_left, row_right;       ///< the table rows used for each side
+  ContactRow row_left,
+      row_right;  ///< the table rows used for each side (point[left] of row_left, point[right] of row_right)
 };
 wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail::WheelsetState& w,
                                           ContactDetail* detail);
