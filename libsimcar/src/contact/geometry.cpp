@@ -346,12 +346,11 @@ inline void lerp_point(const ContactPoint& p, const ContactPoint& q, double w, C
 }
 }  // namespace
 
-void ContactTable::lookup(double y, ContactRow& out) const {
-  lookup(y, left, out);
-  lookup(y, right, out);
-}
+void ContactTable::lookup(double y, ContactRow& out) const { lookup_sides(y, left, right, out); }
 
-void ContactTable::lookup(double y, Side side, ContactRow& out) const {
+void ContactTable::lookup(double y, Side side, ContactRow& out) const { lookup_sides(y, side, side, out); }
+
+void ContactTable::lookup_sides(double y, Side first, Side last_side, ContactRow& out) const {
   const double y0 = rows_.front().y;
   const double step = rows_[1].y - y0;
   const double last = static_cast<double>(rows_.size() - 1);
@@ -368,7 +367,8 @@ void ContactTable::lookup(double y, Side side, ContactRow& out) const {
   out.roll = lerp(a.roll, b.roll, w);
   out.height = lerp(a.height, b.height, w);
   out.droll_dy = lerp(a.droll_dy, b.droll_dy, w);
-  for (int k = 0; k < 2; ++k) lerp_point(a.point[side][k], b.point[side][k], w, out.point[side][k]);
+  for (int s = first; s <= last_side; ++s)
+    for (int k = 0; k < 2; ++k) lerp_point(a.point[s][k], b.point[s][k], w, out.point[s][k]);
 }
 
 double ContactTable::rail_level_shift(double axle_y, double* slope) const {

@@ -455,13 +455,11 @@ class TrBdf2 {
       const bool full = pass == 1;
       factor(kD * h, inertia, st);
       // stage 2: trapezoidal rule to t + gamma h
-      State base2 = x_, y2 = x_;
+      State base2 = x_;
       for (int i = 0; i < kStates; ++i)
-        if (differential(i, inertia)) {
-          base2[i] = x_[i] + h * kD * k1_[i];
-          y2[i] = x_[i] + kGamma * h * k1_[i];
-        }
-      if (have_history_ && last_inertia_ == inertia) y2 = interpolate(1.0 + kGamma * h / h_last_);  // predictor
+        if (differential(i, inertia)) base2[i] = x_[i] + h * kD * k1_[i];
+      State y2 = have_history_ && last_inertia_ == inertia ? interpolate(1.0 + kGamma * h / h_last_)
+                                                           : euler_predictor(kGamma * h, inertia);
       if (!stage(base2, kD * h, u2, inertia, full, y2, st)) continue;
       State k2 = State::Zero(), base3 = x_;
       for (int i = 0; i < kStates; ++i)
@@ -470,10 +468,11 @@ class TrBdf2 {
           base3[i] = x_[i] + h * kW * (k1_[i] + k2[i]);
         }
       // stage 3: BDF2 to t + h, from the extrapolation of the first stage (the class comment)
-      State y3 = x_ + (y2 - x_) / kGamma;
+      State y3;
       for (int i = 0; i < kStates; ++i)
-        if (differential(i, inertia))
-          y3[i] = x_[i] + h * k1_[i] + (y2[i] - x_[i] - kGamma * h * k1_[i]) / (kGamma * kGamma);
+        y3[i] = differential(i, inertia)
+                    ? x_[i] + h * k1_[i] + (y2[i] - x_[i] - kGamma * h * k1_[i]) / (kGamma * kGamma)
+                    : x_[i] + (y2[i] - x_[i]) / kGamma;
       if (!stage(base3, kD * h, u3, inertia, full, y3, st)) continue;
       State k3 = State::Zero();
       for (int i = 0; i < kStates; ++i)
@@ -510,7 +509,16 @@ class TrBdf2 {
 
   const track::Inputs& end_inputs() const { return in_end_; }
 
-  // the state at theta in [0, 1] of the last accepted step
+  // x_ + dt x_' on the differential states, x_ on the algebraic ones (no history to extrapolate)
+  State euler_predictor(double dt, bool inertia) const {
+    State out = x_;
+    for (int i = 0; i < kStates; ++i)
+      if (differential(i, inertia)) out[i] += dt * k1_[i];
+    return out;
+  }
+
+  // the state at theta in [0, 1] of the last accepted step (beyond 1: extrapolated, the first
+  // stage's predictor)
   State interpolate(double theta) const {
     const double h = h_last_, t2 = theta * theta, t3 = t2 * theta;
     const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + theta, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
@@ -556,14 +564,13 @@ class TrBdf2 {
   // N by its 16 x 16 Schur complement on the velocities (integrate/newton_matrix.hpp: the
   // 32 x 32 LU and its solves took a third of a full-implicit run)
   void factor(double hd, bool inertia, RunStats& st) {
-    if (have_lu_ && hd == lu_hd_ && inertia == lu_inertia_) return;
+    if (have_lu_ && hd == n_.hd() && inertia == lu_inertia_) return;
     SchurNewtonMatrix::Velocities sigma;
     for (int k = 0; k < kDof; ++k)
       sigma[k] = differential(2 * k + 1, inertia) ? 0.0 : scale_[k] * m_.mass[k];  // d (scale Q_k) / dz
     n_.factor(jac_, hd, sigma);
     ++st.factorizations;
     have_lu_ = true;
-    lu_hd_ = hd;
     lu_inertia_ = inertia;
   }
 
@@ -670,7 +677,6 @@ class TrBdf2 {
   // size, hence N, changes every few steps.)
   SchurNewtonMatrix n_;
   bool have_lu_ = false, lu_inertia_ = false;
-  double lu_hd_ = 0;
 };
 
 // the times at which an axle passes a rail joint, in (0, duration)

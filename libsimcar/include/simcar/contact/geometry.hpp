@@ -132,6 +132,8 @@ class ContactTable {
   const std::string& rail_source() const { return rail_source_; }
 
  private:
+  // the row fields and the points of sides first..last at yc = y (both lookups)
+  void lookup_sides(double y, Side first, Side last, ContactRow& out) const;
   ContactSetup setup_;
   std::vector<ContactRow> rows_;
   double wheel_split_y_;

@@ -17,8 +17,6 @@
 /// a 16 x 16 system: an eighth of the 32 x 32 LU's work to factorise, a quarter to solve, for
 /// the same solution.
 
-#include <array>
-
 #include <Eigen/Dense>
 
 #include "simcar/model/state.hpp"
@@ -46,6 +44,9 @@ class SchurNewtonMatrix {
     lu_.compute(schur);
     hd_ = hd;
   }
+
+  /// The stage step of the last factor().
+  double hd() const { return hd_; }
 
   /// N^-1 r
   model::State solve(const model::State& r) const {
