@@ -178,20 +178,20 @@ Outcome run_cvode(const Scenario& s, const Prepared& p, const model::State& x0, 
 
 // --- the benchmarks --------------------------------------------------------------------------
 
-enum class Method { reduced_default, reduced_adaptive, full_dopri, full_implicit, cvode_fd, cvode_analytic };
+enum class Method { reduced_default, reduced_fixed, full_dopri, full_implicit, cvode_fd, cvode_analytic };
 
 Outcome run(Method method, const Scenario& s, const Prepared& p, const model::State& x0) {
   integrate::Settings set;
   set.tolerance = s.tolerance;
   set.output_interval = kObserve;
   switch (method) {
-    case Method::reduced_default:  // the scenarios' default: the fixed step of Scenario{}
+    case Method::reduced_default:  // the scenarios' default: the adaptive step (dt_s = 0) at its tolerance
       set.method = integrate::Integrator::reduced_newton;
       set.dt = Scenario{}.dt_s;
       break;
-    case Method::reduced_adaptive:
+    case Method::reduced_fixed:  // the fixed step of 0.5 ms (the default until the adaptive step became it)
       set.method = integrate::Integrator::reduced_newton;
-      set.dt = 0.0;
+      set.dt = integrate::kDefaultFixedStep;
       break;
     case Method::full_dopri:  // observed every 1 ms by its dense output
       set.method = integrate::Integrator::full;
@@ -243,7 +243,7 @@ void BM_Speed(benchmark::State& state, Method method) {
       ->Iterations(1)
 
 SIMCAR_PEER(reduced_default);
-SIMCAR_PEER(reduced_adaptive);
+SIMCAR_PEER(reduced_fixed);
 SIMCAR_PEER(full_dopri);
 SIMCAR_PEER(full_implicit);
 SIMCAR_PEER(cvode_fd);

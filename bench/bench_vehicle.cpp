@@ -4,7 +4,7 @@
 // throughput of a batch of runs on 1 and 2 threads.
 //
 // The default run (BM_SampleRunDefault, BM_Speed/default) is the scenario's own settings
-// (reduced-newton at the fixed 0.5 ms); BM_SampleRunAdaptive the adaptive step (dt_s = 0).
+// (reduced-newton at its adaptive step, dt_s = 0); BM_SampleRunFixed the fixed step of 0.5 ms.
 //
 // Matched accuracy: each integrator at the largest step (loosest tolerance) that keeps the
 // sample run's peak lead outer wheel lateral force within 1 % of its model's reference. The
@@ -199,24 +199,24 @@ void whole_run(benchmark::State& state, const simcar::Scenario& s) {
   state.counters["jacobians"] = static_cast<double>(st.jacobians);
 }
 
-// the default run: `simcar run` with no arguments (reduced-newton at its fixed 0.5 ms), in-process
+// the default run: `simcar run` with no arguments (reduced-newton at its adaptive step and
+// default tolerance), in-process
 void BM_SampleRunDefault(benchmark::State& state) { whole_run(state, sample()); }
 BENCHMARK(BM_SampleRunDefault)->Unit(benchmark::kMillisecond)->Iterations(3);
-// the adaptive reduced-newton (dt_s = 0) at its default tolerance
-void BM_SampleRunAdaptive(benchmark::State& state) {
+// reduced-newton at the fixed 0.5 ms (dt_s = 0.0005; the default until the adaptive step became it)
+void BM_SampleRunFixed(benchmark::State& state) {
   simcar::Scenario s = sample();
-  s.dt_s = 0.0;
+  s.dt_s = integrate::kDefaultFixedStep;
   whole_run(state, s);
 }
-BENCHMARK(BM_SampleRunAdaptive)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_SampleRunFixed)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // the adaptive run with the profile-based wheel/rail law (wheel_rail.law = profile, the shipped
 // AAR-1B new wheel on 132RE rail; docs/contact.md), its one run building the contact table, beside
-// BM_SampleRunAdaptive (the approximate law, the same settings); timed at the adaptive step
+// BM_SampleRunDefault (the approximate law, the same settings); timed at the adaptive step
 // only (it also runs at the fixed step since the law's continuity fix, docs/contact.md).
 simcar::Scenario sample_profile_law_adaptive() {
-  simcar::Scenario s = sample();
-  s.dt_s = 0.0;
+  simcar::Scenario s = sample();  // the default adaptive step
   s.wheel_rail_law.law = simcar::WheelRailLaw::profile;
   return s;
 }

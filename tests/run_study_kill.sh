@@ -7,12 +7,13 @@ rm -rf "$work" && mkdir -p "$work"
 "$simcar" study "$study" --out "$work/straight" --jobs 2 >/dev/null || true
 "$simcar" study "$study" --out "$work/killed" --jobs 1 >/dev/null 2>&1 &
 pid=$!
-sleep 0.6
+# killed as soon as its first run is written (a fixed delay kills a fast build after the end)
+count() { (find "$work/killed/runs" -name summary.json 2>/dev/null || true) | wc -l; }
+for _ in $(seq 3000); do [[ $(count) -ge 1 ]] && break; sleep 0.01; done
 kill -9 "$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
-# (no run may have finished yet on a slow build: count without failing the pipeline)
-finished=$( (find "$work/killed/runs" -name summary.json 2>/dev/null || true) | wc -l)
-echo "killed after 0.6 s with $finished runs finished"
+finished=$(count)
+echo "killed with $finished runs finished"
 [[ -f "$work/killed/results.csv" ]] && { echo "a killed study must not leave results.csv"; exit 1; }
 "$simcar" study "$study" --out "$work/killed" --jobs 2 --resume >/dev/null || true
 cmp "$work/straight/results.csv" "$work/killed/results.csv"

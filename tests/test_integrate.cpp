@@ -62,14 +62,14 @@ constexpr double kConvergedDt = 1e-4;
 
 }  // namespace
 
-TEST_CASE("report accuracy: the adaptive run's verdicts are the fixed step's on report runs", "[report][integrate]") {
-  // a CI sample of the report study: tangent and curved track, rocking, the edge runs whose
-  // verdicts once changed with the step (5/10, 5/11, x/6); SIMCAR_ALL_REPORT_ACCURACY=1 takes
-  // every run of the study (docs/vehicle.md; all 140 pass at the default tolerance, but at
-  // other tolerances an edge run can diverge at a fold: docs/performance.md). The peaks of
-  // every channel are NOT all within 1 % at the default tolerance (docs/performance.md): that
-  // is why the adaptive step is not the scenarios' default yet; the lead outer wheel's peak
-  // force is checked on the sample run below.
+TEST_CASE("report accuracy: the default adaptive run's verdicts are the fixed step's on report runs", "[report][integrate]") {
+  // two independent integrators: TR-BDF2 at its default tolerance against backward Euler at a
+  // fixed 0.5 ms. A CI sample of the report study: tangent and curved track, rocking, the edge
+  // runs whose verdicts once changed with the step (5/10, 5/11, x/6);
+  // SIMCAR_ALL_REPORT_ACCURACY=1 takes every run of the study (docs/vehicle.md; all 140 pass,
+  // but at other tolerances an edge run can diverge at a fold: docs/performance.md). The peaks
+  // of every channel are NOT all within 1 % of converged at the default tolerance
+  // (docs/performance.md); the lead outer wheel's peak force is checked on the sample run below.
   const bool all = std::getenv("SIMCAR_ALL_REPORT_ACCURACY") != nullptr;
   const std::vector<std::string> sample{"10-1", "15-3", "C-5", "5-10", "5-11", "x-6", "rock-10-16"};
   const Study study = load_study(kStudy);
@@ -86,7 +86,7 @@ TEST_CASE("report accuracy: the adaptive run's verdicts are the fixed step's on 
     for (const auto& [k, v] : study.runs[i].set) set.push_back(k + "=" + v);
     const std::string path = study.runs[i].scenario_path.empty() ? "" : dir + "/" + study.runs[i].scenario_path;
     Scenario s = load_scenario(path, set);
-    if (job < n) s.dt_s = 0.0;  // adaptive; else the default fixed step
+    s.dt_s = job < n ? 0.0 : integrate::kDefaultFixedStep;  // the default adaptive step; the fixed step of 0.5 ms
     (job < n ? adaptive : fixed)[static_cast<std::size_t>(job % n)] = outcome_of(s);
   });
   for (std::size_t j = 0; j < picked.size(); ++j) {
@@ -177,7 +177,7 @@ TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends
 }
 
 TEST_CASE("integrator settings: dt 0 is adaptive, a bad tolerance is an InputError naming it", "[integrate]") {
-  CHECK(load_scenario("", {}).dt_s == 0.0005);  // the default stays the fixed step
+  CHECK(load_scenario("", {}).dt_s == 0.0);  // the default is the adaptive step
   CHECK(load_scenario("", {"dt_s=0"}).dt_s == 0.0);
   CHECK(load_scenario("", {"dt_s=0.001"}).dt_s == 0.001);
   CHECK_THROWS_AS(load_scenario("", {"dt_s=-1"}), InputError);

@@ -57,30 +57,45 @@ std::string describe(const Verdict& v) {
 
 }  // namespace
 
-TEST_CASE("report runs: every verdict and derailment place is the same at the default step and at half of it",
+TEST_CASE("report runs: every verdict and derailment place is the same at the default tolerance and at a tenth of it",
           "[report][convergence]") {
-  // SIMCAR_FULL_CONVERGENCE=1 also runs a quarter of the step (docs/testing.md)
-  const bool quarter = std::getenv("SIMCAR_FULL_CONVERGENCE") != nullptr;
+  // the default is the adaptive step (tolerance 1e-3); SIMCAR_FULL_CONVERGENCE=1 also runs the
+  // fixed steps of 0.5 and 0.25 ms (docs/testing.md). A tolerance of 1e-5, or a fixed step of
+  // 0.1 ms, is not a reference here: there the reduced model's folds end T/33 and x/6
+  // (docs/performance.md).
+  const bool full = std::getenv("SIMCAR_FULL_CONVERGENCE") != nullptr;
   const simcar::Study study = simcar::load_study(kStudy);
   const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
-  std::vector<double> factors{1.0, 0.5};
-  if (quarter) factors.push_back(0.25);
+  struct Variant {
+    const char* name;
+    double tolerance_factor, dt_s;
+  };
+  std::vector<Variant> variants{{"default", 1.0, 0.0}, {"tolerance x 0.1", 0.1, 0.0}};
+  if (full) {
+    variants.push_back({"fixed 0.5 ms", 1.0, 0.0005});
+    variants.push_back({"fixed 0.25 ms", 1.0, 0.00025});
+  }
   const int n = static_cast<int>(study.runs.size());
-  std::vector<std::vector<Verdict>> verdicts(factors.size(), std::vector<Verdict>(study.runs.size()));
-  simcar::parallel_for(n * static_cast<int>(factors.size()), 0, [&](int job) {
-    const auto f = static_cast<std::size_t>(job / n), i = static_cast<std::size_t>(job % n);
+  const auto scenario_of = [&](std::size_t i) {
     std::vector<std::string> set;
     for (const auto& [k, v] : study.runs[i].set) set.push_back(k + "=" + v);
     const std::string path = study.runs[i].scenario_path.empty() ? "" : dir + "/" + study.runs[i].scenario_path;
-    simcar::Scenario s = simcar::load_scenario(path, set);
-    s.dt_s *= factors[f];
+    return simcar::load_scenario(path, set);
+  };
+  for (std::size_t i = 0; i < study.runs.size(); ++i) REQUIRE(scenario_of(i).dt_s == 0.0);  // the default step
+  std::vector<std::vector<Verdict>> verdicts(variants.size(), std::vector<Verdict>(study.runs.size()));
+  simcar::parallel_for(n * static_cast<int>(variants.size()), 0, [&](int job) {
+    const auto f = static_cast<std::size_t>(job / n), i = static_cast<std::size_t>(job % n);
+    simcar::Scenario s = scenario_of(i);
+    s.tolerance *= variants[f].tolerance_factor;
+    s.dt_s = variants[f].dt_s;
     verdicts[f][i] = verdict_of(s);
   });
   int checked = 0, marginal = 0;
   for (std::size_t i = 0; i < study.runs.size(); ++i)
-    for (std::size_t f = 1; f < factors.size(); ++f) {
+    for (std::size_t f = 1; f < variants.size(); ++f) {
       const Verdict &a = verdicts[0][i], &b = verdicts[f][i];
-      INFO("run " << study.runs[i].id << ": default step: " << describe(a) << "; step x " << factors[f] << ": "
+      INFO("run " << study.runs[i].id << ": default: " << describe(a) << "; " << variants[f].name << ": "
                   << describe(b));
       CHECK(a.failed == b.failed);
       CHECK(a.derailed == b.derailed);
@@ -94,8 +109,8 @@ TEST_CASE("report runs: every verdict and derailment place is the same at the de
         }
       ++checked;
     }
-  std::printf("verdict convergence: %d runs compared at %zu steps; %d marginal verdicts (within the resolution of "
+  std::printf("verdict convergence: %d runs compared at %zu settings; %d marginal verdicts (within the resolution of "
               "their threshold)\n",
-              n, factors.size(), marginal);
-  CHECK(checked == n * static_cast<int>(factors.size() - 1));
+              n, variants.size(), marginal);
+  CHECK(checked == n * static_cast<int>(variants.size() - 1));
 }

@@ -53,18 +53,22 @@ TEST_CASE("summary.json reads back to the same summary, text for text", "[summar
 }
 
 TEST_CASE("the run's observer sees every sample with the channels the peaks come from", "[summary]") {
-  RunOptions opt;
-  output::Channels largest{};
-  largest.fill(-1e300);
-  long samples = 0;
-  opt.observer = [&](const integrate::Sample&, const output::Channels& c) {
-    ++samples;
-    for (std::size_t k = 0; k < c.size(); ++k) largest[k] = std::max(largest[k], c[k]);
-  };
-  const RunResult r = run_scenario(load_scenario("", {"track.perturbed_rail_lengths=1"}), opt);
-  CHECK(samples == r.stats.steps + 1);  // t = 0 and every step (reduced-newton observes each step)
-  for (int k = 0; k < output::kChannels; ++k)
-    CHECK(largest[static_cast<std::size_t>(k)] == r.peaks[static_cast<std::size_t>(k)].max);
+  for (const char* dt : {"dt_s=0", "dt_s=0.0005"}) {
+    RunOptions opt;
+    output::Channels largest{};
+    largest.fill(-1e300);
+    long samples = 0;
+    opt.observer = [&](const integrate::Sample&, const output::Channels& c) {
+      ++samples;
+      for (std::size_t k = 0; k < c.size(); ++k) largest[k] = std::max(largest[k], c[k]);
+    };
+    const RunResult r = run_scenario(load_scenario("", {"track.perturbed_rail_lengths=1", dt}), opt);
+    INFO(dt);
+    if (r.scenario.dt_s > 0.0) CHECK(samples == r.stats.steps + 1);  // t = 0 and every step
+    else CHECK(samples > r.stats.steps + 1);  // t = 0, every step and the output times between steps
+    for (int k = 0; k < output::kChannels; ++k)
+      CHECK(largest[static_cast<std::size_t>(k)] == r.peaks[static_cast<std::size_t>(k)].max);
+  }
 }
 
 TEST_CASE("channels are named by one list: the enum, the table and the lookup agree", "[summary]") {
@@ -94,7 +98,8 @@ TEST_CASE("a derailed run's summary counts the steps and evaluations it took", "
   CHECK(back.stats.derailment.occurred);
   CHECK(back.stats.derailment.axle == 1);
   CHECK(back.stats.derailment.overlap >= integrate::kDerailedOverlapIn);
-  CHECK(back.stats.steps > 1000);  // about 2.2 s at 0.5 ms
+  CHECK(back.stats.steps == r.stats.steps);
+  CHECK(back.stats.steps > 100);  // about 2.2 s: 177 adaptive steps, 4,400 at a fixed 0.5 ms
   CHECK(back.stats.evaluations > back.stats.steps);
   CHECK(back.stats.simulated_time == Approx(back.stats.derailment.time));
 }

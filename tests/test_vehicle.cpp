@@ -116,15 +116,22 @@ TEST_CASE("linearization: F matches the finite-difference Jacobian; x' = F x + D
 
 TEST_CASE("mirror: a left-hand curve with mirrored cusps gives the mirrored response", "[vehicle]") {
   // reduced-lagged is a fixed sequence of arithmetic: the model's symmetry shows to round-off.
-  // reduced-newton stops its iteration at a tolerance (1e-9 in, 1e-6 in/s) and full's adaptive
-  // step control accepts errors up to its tolerance (rtol 1e-7): round-off in either run
-  // changes where they stop, so their mirrored runs agree to the solver's tolerance, not to
-  // round-off (the flange strikes amplify the difference).
-  for (const auto& [method, tolerance] :
-       {std::pair<const char*, double>{"reduced-lagged", 1e-10}, {"reduced-newton", 1e-5}, {"full", 1e-4}}) {
+  // reduced-newton at its fixed step stops its iteration at a tolerance (1e-9 in, 1e-6 in/s);
+  // at its adaptive step (the default) the iteration stops at 0.05 of the error weights
+  // (tolerance 1e-3 of each state's running peak) and the step follows the error estimate;
+  // full's adaptive step control accepts errors up to its tolerance (rtol 1e-7): round-off in
+  // either run changes where they stop, so their mirrored runs agree to the solver's
+  // tolerance, not to round-off (the flange strikes amplify the difference).
+  struct Case {
+    const char* method;
+    double dt_s, tolerance;
+  };
+  for (const auto& [method, dt_s, tolerance] : {Case{"reduced-lagged", 0.0005, 1e-10}, Case{"reduced-newton", 0.0005, 1e-5},
+                                                Case{"reduced-newton", 0.0, 1e-4}, Case{"full", 0.0005, 1e-4}}) {
     simcar::Scenario right = sample(3);
     right.track.joints = simcar::JointLayout::symmetric;  // the cusped rail's joints at the same stations either way
     right.integrator = simcar::parse_choice<simcar::integrate::Integrator>("integrator", method);
+    right.dt_s = dt_s;
     simcar::Scenario left = right;
     left.track.curve_direction = simcar::track::CurveDirection::left;
     const History a = simulate(right), b = simulate(left);
@@ -137,9 +144,9 @@ TEST_CASE("mirror: a left-hand curve with mirrored cusps gives the mirrored resp
         worst_force = std::max(worst_force, std::fabs(a.wheel_force[i][2 * ax + 1] + b.wheel_force[i][2 * ax]));
       }
     }
-    std::printf("mirror (%s): largest state difference %.3g (relative), wheel force difference %.3g lb\n", method,
-                worst, worst_force);
-    INFO(method);
+    std::printf("mirror (%s, dt %g s): largest state difference %.3g (relative), wheel force difference %.3g lb\n",
+                method, dt_s, worst, worst_force);
+    INFO(method << ", dt " << dt_s);
     CHECK(worst < tolerance);
     CHECK(worst_force < 3e4 * tolerance);  // lb, of forces up to 3e4 lb
   }

@@ -90,8 +90,9 @@ def run(scenario, output_interval_s=0.01, channels=None, out_dir=None, output_in
         precision=6):
     """Runs a scenario (as `simcar run`; the GIL is released while it runs) and returns a Result.
 
-    output_interval_s: the spacing of the channel samples in time (None: every integration
-        step); output_interval_ft, when given, spaces them in feet of track instead.
+    output_interval_s: the spacing of the channel samples in time (None: every sample the
+        integrator shows: each step and, at the adaptive step, the 0.01 s output times between
+        them); output_interval_ft, when given, spaces them in feet of track instead.
     channels: channel names (see channel_table()); None: every channel.
     out_dir: also write timeseries.csv (same interval and channels) and summary.json there.
     format: "csv", or "hdf5" to write timeseries.h5 instead of timeseries.csv (when has_hdf5).

@@ -78,7 +78,8 @@ def test_peaks_are_the_extremes_of_the_channels(every_step):
     assert r.scenario.to_dict()["track"]["curve_deg"] == 10.0
     assert r.summary["scenario"]["track"]["curve_deg"] == 10.0
     n = len(r.channels["time_s"])
-    assert n == r.stats["steps"] + 1  # the start and every step
+    # the start, every step and (the default adaptive step) the 0.01 s output times between steps
+    assert n > r.stats["steps"] + 1
     assert np.all(np.diff(r.channels["time_s"]) > 0)
     for name, unit, _ in simcar.channel_table():
         a = r.channels[name]
@@ -181,7 +182,8 @@ def test_numerical_failure_raises_runtime_error():
 
 
 def test_run_releases_the_gil():
-    s = simcar.load_scenario(sets=["track.lead_in_rail_lengths=0", "track.perturbed_rail_lengths=4"])
+    # the fixed 0.5 ms step: a run long enough (about 0.1 s) to count the main thread's ticks
+    s = simcar.load_scenario(sets=["track.lead_in_rail_lengths=0", "track.perturbed_rail_lengths=4", "dt_s=0.0005"])
     done = {}
     t = threading.Thread(target=lambda: done.setdefault("r", simcar.run(s, channels=["axle1_lateral_in"])))
     ticks = 0

@@ -51,7 +51,10 @@ int run(const CLI::App& app, const RunArgs& a) {
                  "make it smaller\n",
                  projected / 1e9);
   std::printf("simcar %s: %s\n  %s\n", version_string(), s.name.c_str(), s.description.c_str());
-  std::printf("  integrator %s, dt %g s\n", name_of(s.integrator), s.dt_s);
+  const bool adaptive = s.integrator == integrate::Integrator::full_implicit ||
+                        (s.integrator == integrate::Integrator::reduced_newton && s.dt_s == 0.0);
+  if (adaptive) std::printf("  integrator %s, adaptive step, tolerance %g\n", name_of(s.integrator), s.tolerance);
+  else std::printf("  integrator %s, dt %g s\n", name_of(s.integrator), s.dt_s > 0.0 ? s.dt_s : integrate::kDefaultFixedStep);
   if (s.track.superelevation_in)
     std::printf("  %g mph; superelevation %.2f in as given\n", s.speed_mph, *s.track.superelevation_in);
   else  // the balance speed is its own field: changing speed_mph alone leaves the cant as it was
@@ -109,7 +112,7 @@ Action add_run(CLI::App& parent) {
   add_value(*app, "--out", a->out, "DIR", "the output folder (default: out)");
   a->integrator_opt = add_value(*app, "--integrator", a->integrator, "NAME",
                                 "one of " + choice_list<integrate::Integrator>() + " (= --set integrator=NAME)");
-  a->dt_opt = add_value(*app, "--dt", a->dt, "S", "the time step, s (= --set dt_s=S)");
+  a->dt_opt = add_value(*app, "--dt", a->dt, "S", "a fixed time step, s (= --set dt_s=S); 0, the default: reduced-newton's adaptive step from the tolerance");
   a->set_opt = add_sets(*app, a->sets);
   add_value(*app, "--output-interval", a->interval, "0.01s|1ft",
             "the rows of timeseries.csv: every so many seconds (s) or feet (ft)");

@@ -115,11 +115,11 @@ struct Scenario {
   TrackScenario track;
   Readings readings;
   integrate::Integrator integrator = integrate::Integrator::reduced_newton;
-  /// s: the reduced integrators' fixed step, the observation interval of `full`
-  /// (tests/test_report_verdicts.cpp); 0: reduced-newton's adaptive step from `tolerance`
-  /// (integrate/simulate.hpp)
-  double dt_s = 0.0005;
-  double tolerance = 1e-3;  ///< reduced-newton's adaptive step (dt_s = 0): the local error tolerance
+  /// 0 (the default): reduced-newton's adaptive step from `tolerance` (TR-BDF2,
+  /// integrate/simulate.hpp); > 0: the reduced integrators' fixed step, s, and the observation
+  /// interval of `full` (with 0, reduced-lagged and full use integrate::kDefaultFixedStep)
+  double dt_s = 0.0;
+  double tolerance = 1e-3;  ///< reduced-newton's adaptive step (dt_s = 0) and full-implicit: the local error tolerance
   double full_relative_tolerance = 1e-7;
   double full_absolute_tolerance = 1e-9;
   std::optional<double> run_out_ft;
@@ -209,7 +209,7 @@ void visit_top_fields(Scenario& s, V&& v) {
   v.number(FieldDoc{"speed_mph", "mph", "running speed"}, s.speed_mph, 0.1, 150.0);
   v.choice(FieldDoc{"integrator", "", "reduced-newton (state reduction, Newton on the truck equations), reduced-lagged (SIMCAR's App. B.4.2 scheme), full (all 32 states, Dormand-Prince) or full-implicit (all 32 states, TR-BDF2 from tolerance)"},
            s.integrator);
-  v.number(FieldDoc{"dt_s", "s", "fixed step of the reduced integrators (at least 1e-6 s), output interval of full; 0: reduced-newton's adaptive step (TR-BDF2) from tolerance; unused by full-implicit"},
+  v.number(FieldDoc{"dt_s", "s", "0 (default): reduced-newton's adaptive step (TR-BDF2) from tolerance; else the fixed step of the reduced integrators (at least 1e-6 s) and the output interval of full (0: 0.0005 s for reduced-lagged and full); unused by full-implicit"},
            s.dt_s, 0.0, 0.1);
   v.number(FieldDoc{"tolerance", "", "reduced-newton with dt_s = 0, and full-implicit: the local error tolerance, relative to each state's running peak"},
            s.tolerance, 1e-8, 0.1);
