@@ -61,8 +61,8 @@ TEST_CASE("report runs: every verdict and derailment place is the same at the de
           "[report][convergence]") {
   // the default is the adaptive step (tolerance 1e-3); SIMCAR_FULL_CONVERGENCE=1 also runs the
   // fixed steps of 0.5 and 0.25 ms (docs/testing.md). A tolerance of 1e-5, or a fixed step of
-  // 0.1 ms, is not a reference here: there the reduced model's folds end T/33 and x/6
-  // (docs/performance.md).
+  // 0.1 ms, is not a reference here: there the reduced model's folds end edge runs (T/32 and
+  // T/33 at 1e-5; T/33 and x/6 at 0.1 ms; docs/reproduction.md).
   const bool full = std::getenv("SIMCAR_FULL_CONVERGENCE") != nullptr;
   const simcar::Study study = simcar::load_study(kStudy);
   const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
