@@ -105,6 +105,70 @@ TEST_CASE("report accuracy: the default adaptive run's verdicts are the fixed st
   }
 }
 
+TEST_CASE("report accuracy: at tolerance 1e-4 the derailment channels' peaks are within 1 % of converged",
+          "[report][integrate]") {
+  // Two independent integrators: TR-BDF2 at tolerance 1e-4 against backward Euler at a fixed
+  // 0.05 ms, on report runs of every kind (curve and tangent cusps, sinusoid, crosslevel,
+  // rocking, the sample), with the three where the default tolerance is furthest off (5/1, 8/2,
+  // C/12). The channels that decide a derailment: each wheel's lateral and vertical force and
+  // L/V, the drop measures and margins, the flange overlaps, the rolls. A peak counts where the
+  // fixed steps of 0.1 and 0.05 ms agree within 0.2 % (the reference is converged there; on
+  // the chaotic edge runs it is not at any step we can afford, docs/performance.md). At the
+  // default 1e-3 this does NOT hold everywhere (15 of these 510 peaks are off, by up to 3.1 %):
+  // the issue's 1 % is met at 1e-4 (measured worst 0.56 %).
+  const std::vector<std::string> runs{"10-1", "15-3", "C-5", "T-5", "x-2", "rock-10-16", "sample", "5-1", "C-12", "8-2"};
+  const Study study = load_study(kStudy);
+  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
+  std::vector<Scenario> scenarios;
+  for (const auto& id : runs) {
+    const auto it = std::find_if(study.runs.begin(), study.runs.end(), [&](const auto& r) { return r.id == id; });
+    REQUIRE(it != study.runs.end());
+    std::vector<std::string> set;
+    for (const auto& [k, v] : it->set) set.push_back(k + "=" + v);
+    scenarios.push_back(load_scenario(dir + "/" + it->scenario_path, set));
+  }
+  const int n = static_cast<int>(runs.size());
+  std::vector<RunResult> adaptive(runs.size()), fine(runs.size()), finer(runs.size());
+  parallel_for(3 * n, 0, [&](int job) {
+    const auto i = static_cast<std::size_t>(job % n);
+    Scenario s = scenarios[i];
+    if (job < n) {
+      s.dt_s = 0.0;
+      s.tolerance = 1e-4;
+    } else {
+      s.dt_s = job < 2 * n ? 1e-4 : 5e-5;
+    }
+    (job < n ? adaptive : job < 2 * n ? fine : finer)[i] = run_scenario(s, {});
+  });
+  const auto decides = [](const std::string& name) {
+    for (const char* part : {"_lateral_force_lbf", "_vertical_force_lbf", "_l_over_v", "drop", "overlap", "roll_deg"})
+      if (name.find(part) != std::string::npos) return name.rfind("axle", 0) == 0 || name.find("roll_deg") != std::string::npos;
+    return false;
+  };
+  int compared = 0, off = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (int k = 0; k < output::kChannels; ++k) {
+      const std::string name = output::channel_table()[static_cast<std::size_t>(k)].name;
+      if (!decides(name)) continue;
+      const auto &a = adaptive[i].peaks[static_cast<std::size_t>(k)], &f = fine[i].peaks[static_cast<std::size_t>(k)],
+                 &g = finer[i].peaks[static_cast<std::size_t>(k)];
+      const double scale = std::max(std::fabs(g.max), std::fabs(g.min));
+      for (const auto& [pa, pf, pg] : {std::array<double, 3>{a.max, f.max, g.max}, std::array<double, 3>{a.min, f.min, g.min}}) {
+        if (std::fabs(pg) < 1e-6 || std::fabs(pf - pg) > 0.002 * scale) continue;
+        ++compared;
+        const double d = std::fabs(pa - pg) / scale;
+        worst = std::max(worst, d);
+        INFO("run " << runs[i] << ", " << name << ": " << pa << " against " << pg);
+        if (d > 0.01) ++off;
+        CHECK(d <= 0.01);
+      }
+    }
+  std::printf("report accuracy at tolerance 1e-4: %d derailment-channel peaks compared, %d off by more than 1 %%, worst %.3f %%\n",
+              compared, off, 100.0 * worst);
+  CHECK(compared > 400);
+}
+
 TEST_CASE("adaptive reduced-newton: fewer steps than the fixed step, the sample's peak within 1 %", "[integrate]") {
   Scenario s = load_scenario("", {"dt_s=0"});
   const RunResult a = run_scenario(s, {});
