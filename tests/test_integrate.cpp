@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -26,7 +27,16 @@ using namespace simcar;
 
 namespace {
 
-const std::string kStudy = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies/report.json";
+const std::string kStudyDir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
+const std::string kStudy = kStudyDir + "/report.json";
+
+// a run of the report study, as `simcar study` runs it
+Scenario report_scenario(const StudyRun& run) { return study_scenario(kStudyDir, run.scenario_path, run.set); }
+const StudyRun& report_run(const Study& study, const std::string& id) {
+  const auto it = std::find_if(study.runs.begin(), study.runs.end(), [&](const StudyRun& r) { return r.id == id; });
+  if (it == study.runs.end()) throw std::out_of_range("no report run " + id);
+  return *it;
+}
 
 struct Outcome {
   bool failed = false;
@@ -73,7 +83,6 @@ TEST_CASE("report accuracy: the default adaptive run's verdicts are the fixed st
   const bool all = std::getenv("SIMCAR_ALL_REPORT_ACCURACY") != nullptr;
   const std::vector<std::string> sample{"10-1", "15-3", "C-5", "5-10", "5-11", "x-6", "rock-10-16"};
   const Study study = load_study(kStudy);
-  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
   std::vector<std::size_t> picked;
   for (std::size_t i = 0; i < study.runs.size(); ++i)
     if (all || std::find(sample.begin(), sample.end(), study.runs[i].id) != sample.end()) picked.push_back(i);
@@ -81,11 +90,7 @@ TEST_CASE("report accuracy: the default adaptive run's verdicts are the fixed st
   const int n = static_cast<int>(picked.size());
   std::vector<Outcome> adaptive(picked.size()), fixed(picked.size());
   parallel_for(2 * n, 0, [&](int job) {
-    const std::size_t i = picked[static_cast<std::size_t>(job % n)];
-    std::vector<std::string> set;
-    for (const auto& [k, v] : study.runs[i].set) set.push_back(k + "=" + v);
-    const std::string path = study.runs[i].scenario_path.empty() ? "" : dir + "/" + study.runs[i].scenario_path;
-    Scenario s = load_scenario(path, set);
+    Scenario s = report_scenario(study.runs[picked[static_cast<std::size_t>(job % n)]]);
     s.dt_s = job < n ? 0.0 : integrate::kDefaultFixedStep;  // the default adaptive step; the fixed step of 0.5 ms
     (job < n ? adaptive : fixed)[static_cast<std::size_t>(job % n)] = outcome_of(s);
   });
@@ -118,15 +123,8 @@ TEST_CASE("report accuracy: at tolerance 1e-4 the derailment channels' peaks are
   // the issue's 1 % is met at 1e-4 (measured worst 0.56 %).
   const std::vector<std::string> runs{"10-1", "15-3", "C-5", "T-5", "x-2", "rock-10-16", "sample", "5-1", "C-12", "8-2"};
   const Study study = load_study(kStudy);
-  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
   std::vector<Scenario> scenarios;
-  for (const auto& id : runs) {
-    const auto it = std::find_if(study.runs.begin(), study.runs.end(), [&](const auto& r) { return r.id == id; });
-    REQUIRE(it != study.runs.end());
-    std::vector<std::string> set;
-    for (const auto& [k, v] : it->set) set.push_back(k + "=" + v);
-    scenarios.push_back(load_scenario(dir + "/" + it->scenario_path, set));
-  }
+  for (const auto& id : runs) scenarios.push_back(report_scenario(report_run(study, id)));
   const int n = static_cast<int>(runs.size());
   std::vector<RunResult> adaptive(runs.size()), fine(runs.size()), finer(runs.size());
   parallel_for(3 * n, 0, [&](int job) {
@@ -136,13 +134,16 @@ TEST_CASE("report accuracy: at tolerance 1e-4 the derailment channels' peaks are
       s.dt_s = 0.0;
       s.tolerance = 1e-4;
     } else {
-      s.dt_s = job < 2 * n ? 1e-4 : 5e-5;
+      s.dt_s = job < 2 * n ? kConvergedDt : kConvergedDt / 2;
     }
     (job < n ? adaptive : job < 2 * n ? fine : finer)[i] = run_scenario(s, {});
   });
-  const auto decides = [](const std::string& name) {
-    for (const char* part : {"_lateral_force_lbf", "_vertical_force_lbf", "_l_over_v", "drop", "overlap", "roll_deg"})
-      if (name.find(part) != std::string::npos) return name.rfind("axle", 0) == 0 || name.find("roll_deg") != std::string::npos;
+  const auto has = [](const std::string& name, const char* part) { return name.find(part) != std::string::npos; };
+  const auto decides = [&](const std::string& name) {  // a roll, or an axle's force, L/V, drop or overlap
+    if (has(name, "roll_deg")) return true;
+    if (name.rfind("axle", 0) != 0) return false;
+    for (const char* part : {"_lateral_force_lbf", "_vertical_force_lbf", "_l_over_v", "drop", "overlap"})
+      if (has(name, part)) return true;
     return false;
   };
   int compared = 0, off = 0;
@@ -242,6 +243,12 @@ TEST_CASE("adaptive reduced-newton: a fold within the last fixed step still ends
 
 TEST_CASE("integrator settings: dt 0 is adaptive, a bad tolerance is an InputError naming it", "[integrate]") {
   CHECK(load_scenario("", {}).dt_s == 0.0);  // the default is the adaptive step
+  CHECK(integrate::adaptive_step(integrate::Integrator::reduced_newton, 0.0));
+  CHECK_FALSE(integrate::adaptive_step(integrate::Integrator::reduced_newton, 0.0005));
+  CHECK(integrate::adaptive_step(integrate::Integrator::full_implicit, 0.0005));
+  CHECK_FALSE(integrate::adaptive_step(integrate::Integrator::full, 0.0));
+  CHECK(integrate::fixed_step(0.0) == integrate::kDefaultFixedStep);
+  CHECK(integrate::fixed_step(0.002) == 0.002);
   CHECK(load_scenario("", {"dt_s=0"}).dt_s == 0.0);
   CHECK(load_scenario("", {"dt_s=0.001"}).dt_s == 0.001);
   CHECK_THROWS_AS(load_scenario("", {"dt_s=-1"}), InputError);
@@ -369,16 +376,11 @@ TEST_CASE("full-implicit: converges on Dormand-Prince as the tolerance tightens"
 
 TEST_CASE("report accuracy: full-implicit's peaks within 1 % of Dormand-Prince on report runs", "[report][integrate]") {
   const Study study = load_study(kStudy);
-  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
   const std::vector<std::string> picked{"10-1", "C-5", "5-10"};
   std::vector<Outcome> out(2 * picked.size());
   const int n = static_cast<int>(picked.size());
   parallel_for(2 * n, 0, [&](int job) {
-    const std::string& id = picked[static_cast<std::size_t>(job % n)];
-    const auto it = std::find_if(study.runs.begin(), study.runs.end(), [&](const auto& r) { return r.id == id; });
-    std::vector<std::string> set;
-    for (const auto& [k, v] : it->set) set.push_back(k + "=" + v);
-    Scenario s = load_scenario(it->scenario_path.empty() ? "" : dir + "/" + it->scenario_path, set);
+    Scenario s = report_scenario(report_run(study, picked[static_cast<std::size_t>(job % n)]));
     s.integrator = job < n ? integrate::Integrator::full_implicit : integrate::Integrator::full;
     // the flange strikes' peaks are sharp: the reference observed every 0.05 ms (full's dt_s),
     // full-implicit at tolerance 1e-4; at the default 1e-3, C/5's axle 1 left and truck A

@@ -17,7 +17,8 @@ using namespace simcar;
 
 namespace {
 
-const std::string kStudy = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies/report.json";
+const std::string kStudyDir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
+const std::string kStudy = kStudyDir + "/report.json";
 
 // what a run decides: failed, derailed (and where), each measure crossed or not
 struct Verdict {
@@ -65,7 +66,9 @@ TEST_CASE("report runs: every verdict and derailment place is the same at the de
   // T/33 at 1e-5; T/33 and x/6 at 0.1 ms; docs/reproduction.md).
   const bool full = std::getenv("SIMCAR_FULL_CONVERGENCE") != nullptr;
   const simcar::Study study = simcar::load_study(kStudy);
-  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/examples/studies";
+  const auto scenario_of = [&](std::size_t i) {
+    return simcar::study_scenario(kStudyDir, study.runs[i].scenario_path, study.runs[i].set);
+  };
   struct Variant {
     const char* name;
     double tolerance_factor, dt_s;
@@ -76,12 +79,6 @@ TEST_CASE("report runs: every verdict and derailment place is the same at the de
     variants.push_back({"fixed 0.25 ms", 1.0, 0.00025});
   }
   const int n = static_cast<int>(study.runs.size());
-  const auto scenario_of = [&](std::size_t i) {
-    std::vector<std::string> set;
-    for (const auto& [k, v] : study.runs[i].set) set.push_back(k + "=" + v);
-    const std::string path = study.runs[i].scenario_path.empty() ? "" : dir + "/" + study.runs[i].scenario_path;
-    return simcar::load_scenario(path, set);
-  };
   for (std::size_t i = 0; i < study.runs.size(); ++i) REQUIRE(scenario_of(i).dt_s == 0.0);  // the default step
   std::vector<std::vector<Verdict>> verdicts(variants.size(), std::vector<Verdict>(study.runs.size()));
   simcar::parallel_for(n * static_cast<int>(variants.size()), 0, [&](int job) {

@@ -816,7 +816,7 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
   require_in_range("max_step", s.max_step, 1e-6, 1.0, "s");
   if (!(s.output_interval >= 0.0)) throw InputError("output_interval", "must be >= 0 s");
   Settings fixed = s;  // the step of reduced-lagged and the observation interval of full
-  if (fixed.dt == 0.0) fixed.dt = kDefaultFixedStep;
+  fixed.dt = fixed_step(s.dt);
   require_in_range("duration_s", duration, 0.0, 1e6, "s");
   if (course.track == nullptr) throw InputError("track", "the course has no track");
   Emitter emit{m, course, observe, {}};
@@ -826,8 +826,8 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
       case Integrator::full: return run_full(m, course, fixed, duration, x0, emit, st);
       case Integrator::reduced_lagged: return run_reduced_lagged(m, course, fixed, duration, x0, emit, st);
       case Integrator::reduced_newton:
-        return s.dt > 0.0 ? run_reduced_newton(m, course, s, duration, x0, emit, st)
-                          : run_adaptive(m, course, s, duration, x0, false, emit, st);
+        return adaptive_step(s.method, s.dt) ? run_adaptive(m, course, s, duration, x0, false, emit, st)
+                                             : run_reduced_newton(m, course, s, duration, x0, emit, st);
       case Integrator::full_implicit: return run_adaptive(m, course, s, duration, x0, true, emit, st);
     }
   } catch (const Derailed& stop) {

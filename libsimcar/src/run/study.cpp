@@ -85,14 +85,6 @@ std::string format_value(const std::string& json_text) {
   return v.is_string() ? v.get<std::string>() : v.dump();
 }
 
-Scenario scenario_of(const std::string& dir, const std::string& path,
-                     const std::vector<std::pair<std::string, std::string>>& set) {
-  std::vector<std::string> assignments;
-  for (const auto& [k, v] : set) assignments.push_back(k + "=" + v);
-  const std::string resolved = path.empty() ? "" : (fs::path(dir) / path).string();
-  return load_scenario(resolved, assignments);
-}
-
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
@@ -117,6 +109,14 @@ std::string json_value_text(const std::string& text) {
 }
 
 int measure_index(const std::string& name) { return static_cast<int>(output::measure_from_name(name)); }
+
+Scenario study_scenario(const std::string& study_dir, const std::string& path,
+                        const std::vector<std::pair<std::string, std::string>>& set) {
+  std::vector<std::string> assignments;
+  for (const auto& [k, v] : set) assignments.push_back(k + "=" + v);
+  const std::string resolved = path.empty() ? "" : (fs::path(study_dir) / path).string();
+  return load_scenario(resolved, assignments);
+}
 
 Study load_study(const std::string& path) {
   std::error_code ec;
@@ -277,7 +277,7 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir,
   const auto probe = [&](double v) {
     auto set = search.set;
     set.emplace_back(search.vary, num(v));
-    const Scenario s = scenario_of(base_dir, search.scenario_path, set);
+    const Scenario s = study_scenario(base_dir, search.scenario_path, set);
     RunResult r;
     std::string failure;
     RunOptions options;
@@ -369,7 +369,7 @@ SweepResult run_sweep(const Sweep& sweep, const std::string& base_dir) {
       auto set = sweep.set;
       set.emplace_back(sweep.vary, num(value));
       set.emplace_back("run_out_ft", "0");
-      const Scenario s = scenario_of(base_dir, sweep.scenario_path, set);
+      const Scenario s = study_scenario(base_dir, sweep.scenario_path, set);
       if (s.track.perturbed_rail_lengths < 3 || !s.track.segments.empty())
         throw InputError("track.perturbed_rail_lengths",
                          "a sweep needs the lead-in and at least 3 perturbed rail lengths (no explicit segments)");
@@ -678,7 +678,7 @@ Plan make_plan(const Study& study, const std::string& study_dir, const std::stri
         const StudyRun& r = study.runs[i];
         p.runs[i].options.out_dir = (fs::path(out_dir) / "runs" / r.id).string();
         p.runs[i].options.precision = precision;
-        p.runs[i].scenario = scenario_of(study_dir, r.scenario_path, r.set);
+        p.runs[i].scenario = study_scenario(study_dir, r.scenario_path, r.set);
         p.loaded[i] = true;
         // the default precision adds nothing, so records written before the option still match
         p.run_hash[i] = inputs_hash(precision == RunOptions{}.precision
@@ -688,12 +688,12 @@ Plan make_plan(const Study& study, const std::string& study_dir, const std::stri
         p.costs[i] = run_cost(p.runs[i].scenario);
       } else if (i < n + nl) {
         const LimitSearch& l = study.limits[i - n];
-        const Scenario s = scenario_of(study_dir, l.scenario_path, l.set);
+        const Scenario s = study_scenario(study_dir, l.scenario_path, l.set);
         p.limit_hash[i - n] = inputs_hash(limit_definition(l), s);
         p.costs[i] = run_cost(s) * limit_probes(l);
       } else {
         const Sweep& w = study.sweeps[i - n - nl];
-        const Scenario s = scenario_of(study_dir, w.scenario_path, w.set);
+        const Scenario s = study_scenario(study_dir, w.scenario_path, w.set);
         p.sweep_hash[i - n - nl] = inputs_hash(sweep_definition(w), s);
         p.costs[i] = run_cost(s) * static_cast<double>(2 * w.values.size() - 1);
       }

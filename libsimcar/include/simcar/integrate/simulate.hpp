@@ -91,6 +91,14 @@ struct NewtonOptions {
 inline constexpr double kJointStepFraction = 0.25;
 /// The step `reduced-lagged` and the observation interval of `full` take when Settings::dt = 0.
 inline constexpr double kDefaultFixedStep = 0.0005;
+/// Whether `method` with step `dt` takes the error-controlled TR-BDF2 step: full-implicit
+/// always, reduced-newton with dt = 0 (the scenarios' default).
+constexpr bool adaptive_step(Integrator method, double dt) {
+  return method == Integrator::full_implicit || (method == Integrator::reduced_newton && dt == 0.0);
+}
+/// The fixed step (full: the observation interval) that `dt` stands for: itself, or
+/// kDefaultFixedStep for 0.
+constexpr double fixed_step(double dt) { return dt > 0.0 ? dt : kDefaultFixedStep; }
 
 struct Settings {
   Integrator method = Integrator::reduced_newton;

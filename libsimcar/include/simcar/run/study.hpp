@@ -91,6 +91,12 @@ struct Study {
 /// Reads a study file; throws InputError naming the file, the path and the problem.
 Study load_study(const std::string& path);
 
+/// The scenario of a study item as `simcar study` runs it: `path` resolved against the study
+/// file's folder (empty: the built-in default scenario), then its `set` assignments applied.
+/// Throws InputError as load_scenario does.
+Scenario study_scenario(const std::string& study_dir, const std::string& path,
+                        const std::vector<std::pair<std::string, std::string>>& set);
+
 /// `text` as JSON: itself when it parses, else as a JSON string (a bare word on a command line).
 std::string json_value_text(const std::string& text);
 
