@@ -4,10 +4,12 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <charconv>
 #include <memory>
 #include <vector>
 
 #include "simcar/contact/law.hpp"
+#include "simcar/io/number.hpp"
 #include "simcar/simcar.hpp"
 
 namespace {
@@ -106,6 +108,43 @@ void BM_TrackInputs(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_TrackInputs);
+
+// --- timeseries.csv's numbers -----------------------------------------------------------------
+
+// the channels of the sample run's first 2,000 samples (every step): the numbers a run writes
+const std::vector<double>& channel_values() {
+  static const std::vector<double> values = [] {
+    std::vector<double> v;
+    RunOptions o;
+    o.observer = [&](const integrate::Sample&, const output::Channels& c) {
+      if (v.size() < 2000 * c.size()) v.insert(v.end(), c.begin(), c.end());
+    };
+    (void)run_scenario(load_scenario("", {}), o);
+    return v;
+  }();
+  return values;
+}
+
+// one number of a timeseries.csv row at the default 6 digits: io::format_general (what the
+// recorder writes) against std::to_chars, whose text it is byte for byte (tests/test_io.cpp)
+void BM_TimeseriesNumber(benchmark::State& state, bool fast) {
+  const std::vector<double>& values = channel_values();
+  char buf[40];
+  std::size_t i = 0, bytes = 0;
+  for (auto _ : state) {
+    const double v = values[i];
+    const char* end = fast ? io::format_general(buf, v, 6)
+                           : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6).ptr;
+    benchmark::DoNotOptimize(end);
+    bytes += static_cast<std::size_t>(end - buf);
+    i = i + 1 == values.size() ? 0 : i + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["bytes_per_number"] = static_cast<double>(bytes) / static_cast<double>(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_TimeseriesNumber, format_general, true);
+BENCHMARK_CAPTURE(BM_TimeseriesNumber, to_chars, false);
+
 
 }  // namespace
 

@@ -41,6 +41,7 @@ add_library(simcar
   src/run/envelope.cpp
   src/run/expected.cpp
   src/io/json.cpp
+  src/io/number.cpp
   src/contact/profile.cpp
   src/contact/hertz.cpp
   src/contact/creep.cpp

@@ -1,12 +1,20 @@
 // Tests of the scenario loader (strict, with named errors) and of the run's output files.
 #include <catch2/catch.hpp>
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 
+#include "simcar/io/number.hpp"
 #include "simcar/run/batch.hpp"
 #include "simcar/run/run.hpp"
 #include "simcar/run/study.hpp"
@@ -421,4 +429,67 @@ TEST_CASE("a --set value that is not UTF-8 is an input error naming the option",
   const simcar::RunResult r = simcar::run_scenario(simcar::load_scenario("", {"track.perturbed_rail_lengths=1"}), {});
   CHECK(r.stats.steps > 0);
   CHECK(r.stats.evaluations > r.stats.steps);
+}
+
+TEST_CASE("timeseries numbers: io::format_general writes exactly std::to_chars's %g text", "[io]") {
+  // the fast path must never differ from the reference: values over every magnitude and both
+  // signs, random bit patterns (subnormals, infinities, NaNs), halves at every scale and their
+  // neighbours (ties go to even, from the exact binary value), powers of ten and their
+  // neighbours (the exponent's boundaries), integers and short binary fractions, at 1-17 digits
+  std::mt19937_64 g(2026);
+  std::uniform_int_distribution<int> exponent(-320, 320);
+  std::uniform_real_distribution<double> mantissa(1.0, 10.0);
+  long compared = 0, differ = 0;
+  std::string first_difference;
+  const auto check = [&](double v, int digits) {
+    char a[40], b[40];
+    const std::string fast(a, io::format_general(a, v, digits));
+    const std::string reference(b, std::to_chars(b, b + sizeof b, v, std::chars_format::general, digits).ptr);
+    ++compared;
+    if (fast != reference) {
+      if (differ++ == 0) {
+        std::ostringstream os;
+        os << std::setprecision(17) << v << " at " << digits << " digits: " << fast << " against " << reference;
+        first_difference = os.str();
+      }
+    }
+  };
+  for (int digits = 1; digits <= 17; ++digits) {
+    for (int i = 0; i < 20000; ++i) {
+      const double v = mantissa(g) * std::pow(10.0, exponent(g));
+      check(i % 2 == 0 ? v : -v, digits);
+      check(mantissa(g) * std::pow(10.0, exponent(g) % 12), digits);
+      std::uint64_t bits = g();
+      double w;
+      std::memcpy(&w, &bits, sizeof w);
+      check(w, digits);
+    }
+    for (int e = -10; e <= 20; ++e)
+      for (int k = 0; k < 300; ++k) {
+        const double half = (k * 7919 % 100000 + 0.5) * std::pow(10.0, e);
+        for (double v : {half, std::nextafter(half, 0.0), std::nextafter(half, 1e300)}) check(v, digits);
+      }
+    // just either side of a half in the last digit kept: m + 1/2 -+ delta, m of `digits` digits
+    for (int k = -6; k <= 8; ++k)
+      for (double delta : {1e-2, 1e-4, 1e-6, 1e-8, 1e-10})
+        for (int sign : {-1, 1}) {
+          const double m = std::floor(std::pow(10.0, std::min(digits, 15) - 1) * mantissa(g));
+          check((m + 0.5 + sign * delta) * std::pow(10.0, k - std::min(digits, 15) + 1), digits);
+        }
+    for (int e = -300; e <= 300; ++e) {
+      const double p = std::pow(10.0, e);
+      for (double v : {p, std::nextafter(p, 0.0), std::nextafter(p, 1e308), 9.9999999999999 * p, 9.5 * p, 0.95 * p})
+        check(v, digits);
+    }
+    for (int k = -2000; k <= 2000; ++k)
+      for (double v : {double(k), k / 8.0, k / 1024.0, k * 0.001}) check(v, digits);
+    for (double v : {0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 1e-5, 1e-4,
+                     0.00009999995, 999999.5, 9999995.0, 0.5, 1.5, 2.5, 0.125, 0.375,
+                     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN()})
+      check(v, digits);
+  }
+  INFO("first difference: " << first_difference);
+  CHECK(differ == 0);
+  CHECK(compared > 1500000);
 }

@@ -1,11 +1,11 @@
 // What a run records: see simcar/run/recorder.hpp.
 #include "simcar/run/recorder.hpp"
 
-#include <charconv>
 #include <cmath>
 
 #include "simcar/core/error.hpp"
 #include "simcar/core/units.hpp"
+#include "simcar/io/number.hpp"
 
 namespace simcar {
 
@@ -15,8 +15,7 @@ namespace {
 // exponent below 1e-4 or from 10^digits); 17 digits read back to the same double
 void append_number(std::string& line, double v, int digits) {
   char buf[40];  // "-1.2345678901234567e-308" is 24
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
-  line.append(buf, r.ptr);
+  line.append(buf, io::format_general(buf, v, digits));
 }
 
 }  // namespace
