@@ -94,6 +94,25 @@ TEST_CASE("study_costs: simulated time of a run, probes of a limit search", "[st
   CHECK(parts == std::vector<int>{2, 2, 2, 2, 1});  // the limit search (20 s) outweighs the 4 runs (16 s)
 }
 
+TEST_CASE("a study runs its items in one pool, the costliest first", "[study]") {
+  // the small study: four runs of 4 s and a limit search of 20 s (study_costs, above). On one
+  // thread the order is the pool's own: the limit search, then the runs (a sequence of runs
+  // left for last would finish alone on one core while the others wait)
+  const fs::path base = small_study("simcar_test_pool_order");
+  const Study st = load_study((base / "study.json").string());
+  std::vector<std::string> events;
+  StudyOptions o;
+  o.jobs = 1;
+  o.limit_progress = [&](int done, int total) {
+    events.push_back("limit " + std::to_string(done) + "/" + std::to_string(total));
+  };
+  const Progress runs = [&](int done, int total, int) {
+    events.push_back("run " + std::to_string(done) + "/" + std::to_string(total));
+  };
+  CHECK(run_study(st, base.string(), (base / "out").string(), o, runs).failed == 0);
+  CHECK(events == std::vector<std::string>{"limit 0/1", "limit 1/1", "run 1/4", "run 2/4", "run 3/4", "run 4/4"});
+}
+
 TEST_CASE("a study in parts, merged, equals one process, and the merge checks the parts", "[study]") {
   const fs::path base = small_study("simcar_test_shards");
   const Study st = load_study((base / "study.json").string());

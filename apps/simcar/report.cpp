@@ -2,6 +2,7 @@
 #include "report.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,12 +15,14 @@
 #include <sstream>
 
 #include "simcar/core/error.hpp"
+#include "simcar/run/batch.hpp"
 #include "simcar/run/expected.hpp"
 #include "simcar/run/summary.hpp"
 #include "simcar/scenario/scenario.hpp"
 #include "simcar/track/geometry.hpp"
 #include "simcar/core/units.hpp"
 #include "simcar/io/files.hpp"
+#include "simcar/io/number.hpp"
 #include "html.hpp"
 #include "simcar/version.hpp"
 
@@ -61,8 +64,7 @@ void put_number(std::string& o, double v) {
   }
   const double r = std::round(v * 1e4) / 1e4;
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", r == 0.0 ? 0.0 : r);
-  o += buf;
+  o.append(buf, io::format_general(buf, r == 0.0 ? 0.0 : r, 6));  // printf's %.6g
 }
 void put_array(std::string& o, const std::vector<double>& v) {
   o += '[';
@@ -93,12 +95,14 @@ std::optional<std::pair<std::vector<double>, std::vector<double>>> joints_ft(con
 // rows of the file, "bucket": rows per bucket (1: every row), "joints": {"left", "right"} ft or
 // null}), or nullopt when the file is missing or lacks a channel.
 std::optional<std::string> read_trace(const fs::path& csv, const Scenario* scenario) {
-  std::ifstream in(csv);
+  std::ifstream in(csv, std::ios::binary | std::ios::ate);
   if (!in) return std::nullopt;
-  std::string header;
-  std::getline(in, header);
+  std::string text(static_cast<std::size_t>(in.tellg()), '\0');  // the file in one read (a run's is 2 MB)
+  in.seekg(0);
+  if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) return std::nullopt;
+  const std::size_t header_end = std::min(text.find('\n'), text.size());
   std::vector<std::string> names;
-  std::stringstream hs(header);
+  std::stringstream hs(text.substr(0, header_end));
   for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
   std::vector<std::size_t> pick;
   for (const char* c : kTraceChannels) {
@@ -108,22 +112,27 @@ std::optional<std::string> read_trace(const fs::path& csv, const Scenario* scena
   }
   const std::size_t nc = pick.size();
   std::vector<std::vector<double>> col(nc);
-  // every row's fields up to the last channel kept, only the kept ones parsed (a missing field
-  // reads as 0)
+  // every row's fields up to the last channel kept, only the kept ones parsed (a missing or
+  // unreadable field reads as 0); std::from_chars gives strtod's value, correctly rounded
   const std::size_t last_field = *std::max_element(pick.begin(), pick.end());
   std::vector<char> wanted(last_field + 1, 0);
   for (std::size_t f : pick) wanted[f] = 1;
   std::vector<double> v(last_field + 1);
-  for (std::string line; std::getline(in, line);) {
+  const char* const end = text.data() + text.size();
+  for (const char* line = text.data() + std::min(header_end + 1, text.size()); line < end;) {
+    const char* eol = static_cast<const char*>(std::memchr(line, '\n', static_cast<std::size_t>(end - line)));
+    if (eol == nullptr) eol = end;
     std::fill(v.begin(), v.end(), 0.0);
-    const char* p = line.c_str();
+    const char* q = line;
     for (std::size_t k = 0; k <= last_field; ++k) {
-      if (wanted[k]) v[k] = std::strtod(p, nullptr);
-      const char* comma = std::strchr(p, ',');
+      const char* comma = static_cast<const char*>(std::memchr(q, ',', static_cast<std::size_t>(eol - q)));
+      const char* field_end = comma == nullptr ? eol : comma;
+      if (wanted[k] && std::from_chars(q, field_end, v[k]).ec != std::errc()) v[k] = 0.0;
       if (comma == nullptr) break;
-      p = comma + 1;
+      q = comma + 1;
     }
     for (std::size_t c = 0; c < nc; ++c) col[c].push_back(v[pick[c]]);
+    line = eol + 1;
   }
   const std::size_t n = col[0].size();
   const std::size_t buckets = kTraceRows / 2;
@@ -184,7 +193,7 @@ struct Row {
 
 }  // namespace
 
-void write_report(const std::string& out_dir, const std::string& expected_path) {
+void write_report(const std::string& out_dir, const std::string& expected_path, int jobs) {
   const fs::path dir(out_dir);
   std::ifstream in(dir / "results.json");
   if (!in) throw InputError((dir / "results.json").string(), "no study results to report");
@@ -194,10 +203,20 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
   // kTracedRuns runs only, so that the page (and the memory that builds it) stays bounded for
   // studies of thousands of runs; every run's numbers are in results.csv and its own folder
   constexpr std::size_t kTracedRuns = 400;
-  std::size_t traced = 0;
-  json runs = json::array();
-  std::string traces = "{";  // run id -> trace (JSON text, read_trace), for window.SIMCAR_TRACES
-  for (const json& r : results.at("runs")) {
+  const json& result_runs = results.at("runs");
+  const std::size_t nr = result_runs.size();
+  std::vector<json> entries(nr);
+  std::vector<std::optional<std::string>> run_traces(nr);
+  std::vector<std::size_t> traced_before(nr);  // runs not failed before each: the first kTracedRuns are traced
+  for (std::size_t i = 0, traced = 0; i < nr; ++i) {
+    traced_before[i] = traced;
+    if (result_runs[i].at("status") != "failed") ++traced;
+  }
+  // each run's entry and trace on its own (a summary and a timeseries.csv read, in parallel
+  // over `jobs`), then put together in the study's order
+  parallel_for(static_cast<int>(nr), jobs, [&](int k) {
+    const auto i = static_cast<std::size_t>(k);
+    const json& r = result_runs[i];
     json e = {{"id", r.at("id")}, {"status", r.at("status")}, {"description", r.value("description", "")}};
     if (r.at("status") != "failed") {
       const fs::path sp = dir / "runs" / r.at("id").get<std::string>() / "summary.json";
@@ -225,13 +244,18 @@ void write_report(const std::string& out_dir, const std::string& expected_path) 
                     : cusp > 0                     ? "cusp"
                                                    : "steady";
       }
-      if (traced++ < kTracedRuns) {
-        const auto t = read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv",
-                                  summary ? &summary->scenario : nullptr);
-        if (t) traces += (traces.size() > 1 ? "," : "") + json(r.at("id")).dump() + ":" + *t;
-      }
+      if (traced_before[i] < kTracedRuns)
+        run_traces[i] = read_trace(dir / "runs" / r.at("id").get<std::string>() / "timeseries.csv",
+                                   summary ? &summary->scenario : nullptr);
     }
-    runs.push_back(e);
+    entries[i] = std::move(e);
+  });
+  json runs = json::array();
+  std::string traces = "{";  // run id -> trace (JSON text, read_trace), for window.SIMCAR_TRACES
+  for (std::size_t i = 0; i < nr; ++i) {
+    if (run_traces[i])
+      traces += (traces.size() > 1 ? "," : "") + json(result_runs[i].at("id")).dump() + ":" + *run_traces[i];
+    runs.push_back(std::move(entries[i]));
   }
   std::map<std::string, json> limit;
   for (const json& l : results.at("limits")) limit[l.at("id").get<std::string>()] = l;

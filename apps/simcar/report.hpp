@@ -15,7 +15,8 @@ namespace simcar {
 
 /// Reads DIR/results.json and DIR/runs/*/ (as run_study writes them) and writes DIR/report.html.
 /// With `expected_path` (an expected file, run/expected.hpp) the page opens with the comparison
-/// of each stated result; without it, with the study's tables and plots alone.
-void write_report(const std::string& out_dir, const std::string& expected_path = "");
+/// of each stated result; without it, with the study's tables and plots alone. The runs'
+/// summaries and time histories are read on `jobs` threads (0: one per core).
+void write_report(const std::string& out_dir, const std::string& expected_path = "", int jobs = 0);
 
 }  // namespace simcar

@@ -51,7 +51,8 @@ int study(const StudyArgs& a) {
     line.show(text, done == total);
     if (done == total) line.finish();
   };
-  // the limit searches come after the runs: their clock starts with the first
+  // the limit searches (costlier than a run) start first in the study's pool: their clock
+  // starts with the study's; a run's estimate counts from the start too, so it is high at first
   std::chrono::steady_clock::time_point limits_start{};
   so.limit_progress = [&](int done, int total) {
     const auto now = std::chrono::steady_clock::now();
@@ -94,7 +95,8 @@ int study(const StudyArgs& a) {
     return 0;
   }
   // the page is the command's (apps/simcar/report.cpp); the library writes the results
-  write_report(out, st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string());
+  write_report(out, st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string(),
+               so.jobs);
   if (so.merge) std::printf("  merged %d parts\n", o.parts);
   std::printf("  done in %.1f s, %d failed; wrote %s/results.csv and %s/results.json\n", wall, o.failed, out.c_str(),
               out.c_str());

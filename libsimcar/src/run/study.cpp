@@ -1088,8 +1088,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
   }
   int done = 0, failed_runs = 0;
   const int total = static_cast<int>(to_run.size());
-  parallel_for(total, opt.jobs, [&](int k) {
-    const std::size_t i = to_run[static_cast<std::size_t>(k)];
+  const auto run_one = [&](std::size_t i) {
     const fs::path rec_file = record_path(out_dir, "runs", study.runs[i].id);
     std::error_code ec;
     fs::remove(rec_file, ec);
@@ -1106,9 +1105,9 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     ++done;
     if (!b.ok) ++failed_runs;
     if (progress) progress(done, total, failed_runs);
-  });
+  };
 
-  // limit searches, in parallel with each other (each is a sequence of runs)
+  // limit searches (each a sequence of runs)
   std::vector<json> limit_rows(nl);
   std::vector<std::size_t> my_limits;
   for (std::size_t i = 0; i < nl; ++i)
@@ -1120,8 +1119,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     if (opt.limit_progress) opt.limit_progress(limits_done, o.limits);
   };
   if (o.limits > 0) limit_done(false);
-  parallel_for(static_cast<int>(my_limits.size()), opt.jobs, [&](int k) {
-    const std::size_t i = my_limits[static_cast<std::size_t>(k)];
+  const auto limit_one = [&](std::size_t i) {
     const fs::path rec_file = record_path(out_dir, "limits", study.limits[i].id);
     if (opt.resume)
       if (auto rec = read_record(rec_file, p.limit_hash[i]); rec && rec->at("ok") == true) {
@@ -1152,16 +1150,15 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     });
     const std::lock_guard<std::mutex> g(guard);
     limit_done(true);
-  });
+  };
 
-  // sweeps, in parallel with each other (each is a sequence of runs)
+  // sweeps (each a sequence of runs)
   std::vector<json> sweep_rows(nw);
   std::vector<std::size_t> my_sweeps;
   for (std::size_t i = 0; i < nw; ++i)
     if (mine(n + nl + i)) my_sweeps.push_back(i);
   o.sweeps = static_cast<int>(my_sweeps.size());
-  parallel_for(static_cast<int>(my_sweeps.size()), opt.jobs, [&](int k) {
-    const std::size_t i = my_sweeps[static_cast<std::size_t>(k)];
+  const auto sweep_one = [&](std::size_t i) {
     const fs::path rec_file = record_path(out_dir, "sweeps", study.sweeps[i].id);
     if (opt.resume)
       if (auto rec = read_record(rec_file, p.sweep_hash[i])) {
@@ -1179,6 +1176,25 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
       sweep_rows[i]["error"] = e.what();
     }
     keep([&] { write_record(rec_file, p.sweep_hash[i], true, sweep_rows[i]); });
+  };
+
+  // runs, limit searches and sweeps in one pool, the costliest first (Plan::costs; ties in
+  // study order): a limit search or a sweep is a sequence of runs, and one left for last
+  // would finish alone on one core while the others wait (the report study's two sweeps, run
+  // after everything else, took 1.65 s with 2 jobs for 2.4 s of CPU)
+  std::vector<std::size_t> items;  // into Plan::costs: runs [0, n), limits [n, n + nl), sweeps beyond
+  for (std::size_t i : to_run) items.push_back(i);
+  for (std::size_t i : my_limits) items.push_back(n + i);
+  for (std::size_t i : my_sweeps) items.push_back(n + nl + i);
+  std::stable_sort(items.begin(), items.end(), [&](std::size_t a, std::size_t b) { return p.costs[a] > p.costs[b]; });
+  parallel_for(static_cast<int>(items.size()), opt.jobs, [&](int k) {
+    const std::size_t item = items[static_cast<std::size_t>(k)];
+    if (item < n)
+      run_one(item);
+    else if (item < n + nl)
+      limit_one(item - n);
+    else
+      sweep_one(item - n - nl);
   });
   if (!write_error.empty()) throw OutputError(write_error);
 

@@ -176,9 +176,12 @@ struct StudyOutcome {
 /// Runs a study (or a part of it, or merges its parts) into `out_dir`. A run, limit search or
 /// sweep is reused (with `resume`) only when its record's inputs hash (SHA-256 of the simcar
 /// version and its fully resolved scenario, with the contents of a track geometry file) is the
-/// one it would run with now; everything else is run again. Holds the output folder's lock
-/// (StudyLock) while it works. Throws InputError when the folder is in use, when a part to merge
-/// is missing or incomplete, or was made from another study or simcar.
+/// one it would run with now; everything else is run again. Runs, limit searches and sweeps
+/// share one pool of `jobs` threads, the costliest first (study_costs: a limit search or a
+/// sweep is a sequence of runs, so it starts before the single runs rather than after them).
+/// Holds the output folder's lock (StudyLock) while it works. Throws InputError when the folder
+/// is in use, when a part to merge is missing or incomplete, or was made from another study or
+/// simcar.
 StudyOutcome run_study(const Study& study, const std::string& study_dir, const std::string& out_dir,
                        const StudyOptions& options, const Progress& progress = {});
 
