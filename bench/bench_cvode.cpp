@@ -19,7 +19,13 @@
 //
 // Counters: steps, evaluations (model evaluations, or RHS calls for CVODE; the 1 ms
 // observations not counted), jacobians, peak_lb, sim_s_per_cpu_s (Google Benchmark's rate, CPU
-// time of the benchmark thread) and sim_s_per_wall_s.
+// time of the benchmark thread) and sim_s_per_wall_s; on the sample run, for the integrators of
+// the full model, also force_err_pct,
+// the accuracy the comparison is made at: the largest error of the 16 extremes (maximum and
+// minimum) of the eight wheels' lateral forces at the observation points, in % of each
+// force's largest magnitude, against full-implicit at tolerance 1e-7 (the converged run,
+// computed once). CVODE is also run at rtol 3e-4 and 1e-4 on the sample run, to compare at
+// the same accuracy (docs/performance.md).
 #include <benchmark/benchmark.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -28,6 +34,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -61,6 +68,17 @@ Scenario sample(double mph = 0.0) {
 double duration_of(const Scenario& s, const Prepared& p) { return run_end_in(s, p.geometry) / p.speed; }
 
 struct Outcome {
+  std::array<double, 8> max{}, min{};  // each wheel's lateral force at the observations (left, right by axle)
+  void observe(const model::Data& d) {
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 2; ++k) {
+        const double f = k == 0 ? d.wheelset[static_cast<std::size_t>(i)].force_left
+                                : d.wheelset[static_cast<std::size_t>(i)].force_right;
+        const auto w = static_cast<std::size_t>(2 * i + k);
+        max[w] = std::max(max[w], f);
+        min[w] = std::min(min[w], f);
+      }
+  }
   long steps = 0, evaluations = 0, jacobians = 0;
   double peak = -std::numeric_limits<double>::infinity();
   double simulated = 0;
@@ -73,7 +91,9 @@ Outcome run_simcar(const Scenario& s, const Prepared& p, const model::State& x0,
   Outcome o;
   const integrate::RunStats st =
       integrate::simulate(p.model, p.course(), set, duration_of(s, p), x0, [&](const integrate::Sample& smp) {
-        if (at_observation(smp.time)) o.peak = std::max(o.peak, smp.data.wheelset[0].force_left);
+        if (!at_observation(smp.time)) return;
+        o.peak = std::max(o.peak, smp.data.wheelset[0].force_left);
+        o.observe(smp.data);
       });
   o.steps = st.steps;
   o.evaluations = st.evaluations;
@@ -113,7 +133,8 @@ void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed (flag " + std::to_string(flag) + ")");
 }
 
-Outcome run_cvode(const Scenario& s, const Prepared& p, const model::State& x0, bool analytic) {
+Outcome run_cvode(const Scenario& s, const Prepared& p, const model::State& x0, bool analytic,
+                  double rtol = kCvodeRtol) {
   Outcome o;
   CvodeUser user{&p.model, p.course(), {}, {}};
   SUNContext ctx = nullptr;
@@ -123,15 +144,15 @@ Outcome run_cvode(const Scenario& s, const Prepared& p, const model::State& x0, 
   for (int k = 0; k < model::kDof; ++k) {  // the floors of simcar's error-controlled steps
     const bool length = k == model::body_lateral || k == model::body_vertical || k == model::body_vertical_bending ||
                         k == model::body_lateral_bending || k == model::truck_a_lateral || k == model::truck_b_lateral;
-    NV_Ith_S(atol, 2 * k) = kCvodeRtol * (length ? 0.01 : 1e-4);
-    NV_Ith_S(atol, 2 * k + 1) = kCvodeRtol * (length ? 0.1 : 1e-3);
+    NV_Ith_S(atol, 2 * k) = rtol * (length ? 0.01 : 1e-4);
+    NV_Ith_S(atol, 2 * k + 1) = rtol * (length ? 0.1 : 1e-3);
   }
   void* mem = CVodeCreate(CV_BDF, ctx);
   SUNMatrix A = SUNDenseMatrix(model::kStates, model::kStates, ctx);
   SUNLinearSolver ls = SUNLinSol_Dense(y, A, ctx);
   check(CVodeInit(mem, rhs, 0.0, y), "CVodeInit");
   check(CVodeSetUserData(mem, &user), "CVodeSetUserData");
-  check(CVodeSVtolerances(mem, kCvodeRtol, atol), "CVodeSVtolerances");
+  check(CVodeSVtolerances(mem, rtol, atol), "CVodeSVtolerances");
   check(CVodeSetLinearSolver(mem, ls, A), "CVodeSetLinearSolver");
   if (analytic) check(CVodeSetJacFn(mem, jac), "CVodeSetJacFn");
   check(CVodeSetMaxNumSteps(mem, 100000000L), "CVodeSetMaxNumSteps");
@@ -150,6 +171,7 @@ Outcome run_cvode(const Scenario& s, const Prepared& p, const model::State& x0, 
     const Eigen::Map<const model::State> x(N_VGetArrayPointer(v));
     model::evaluate(p.model, x, integrate::input_vector(user.course.inputs(t)), d);
     o.peak = std::max(o.peak, d.wheelset[0].force_left);
+    o.observe(d);
   };
   observe(0.0, y);
   double t = 0.0;
@@ -178,7 +200,16 @@ Outcome run_cvode(const Scenario& s, const Prepared& p, const model::State& x0, 
 
 // --- the benchmarks --------------------------------------------------------------------------
 
-enum class Method { reduced_default, reduced_fixed, full_dopri, full_implicit, cvode_fd, cvode_analytic };
+enum class Method {
+  reduced_default,
+  reduced_fixed,
+  full_dopri,
+  full_implicit,
+  cvode_fd,
+  cvode_analytic,
+  cvode_analytic_rtol_3e_4,
+  cvode_analytic_rtol_1e_4
+};
 
 Outcome run(Method method, const Scenario& s, const Prepared& p, const model::State& x0) {
   integrate::Settings set;
@@ -202,11 +233,35 @@ Outcome run(Method method, const Scenario& s, const Prepared& p, const model::St
     case Method::full_implicit: set.method = integrate::Integrator::full_implicit; break;
     case Method::cvode_fd: return run_cvode(s, p, x0, false);
     case Method::cvode_analytic: return run_cvode(s, p, x0, true);
+    case Method::cvode_analytic_rtol_3e_4: return run_cvode(s, p, x0, true, 3e-4);
+    case Method::cvode_analytic_rtol_1e_4: return run_cvode(s, p, x0, true, 1e-4);
   }
   return run_simcar(s, p, x0, set);
 }
 
-void whole_run(benchmark::State& state, Method method, const Scenario& s) {
+// the converged run the sample's accuracy is measured against: full-implicit at tolerance 1e-7
+const Outcome& converged_sample(const Scenario& s, const Prepared& p, const model::State& x0) {
+  static const Outcome o = [&] {
+    integrate::Settings set;
+    set.method = integrate::Integrator::full_implicit;
+    set.tolerance = 1e-7;
+    set.output_interval = kObserve;
+    return run_simcar(s, p, x0, set);
+  }();
+  return o;
+}
+
+// the largest error of the wheels' lateral-force extremes against `ref`, % of each force's magnitude
+double force_error_pct(const Outcome& o, const Outcome& ref) {
+  double worst = 0;
+  for (std::size_t w = 0; w < ref.max.size(); ++w) {
+    const double mag = std::max(std::fabs(ref.max[w]), std::fabs(ref.min[w]));
+    if (mag > 0) worst = std::max({worst, std::fabs(o.max[w] - ref.max[w]) / mag, std::fabs(o.min[w] - ref.min[w]) / mag});
+  }
+  return 100 * worst;
+}
+
+void whole_run(benchmark::State& state, Method method, const Scenario& s, bool accuracy = false) {
   const Prepared p(s);
   const model::State x0 = integrate::solve_steady(p.model, p.start_inputs()).x;
   Outcome o;
@@ -225,9 +280,13 @@ void whole_run(benchmark::State& state, Method method, const Scenario& s) {
   state.counters["jacobians"] = static_cast<double>(o.jacobians);
   state.counters["cpu_s_per_sim_s"] =
       benchmark::Counter(simulated, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  if (accuracy) state.counters["force_err_pct"] = force_error_pct(o, converged_sample(s, p, x0));
 }
 
-void BM_Sample(benchmark::State& state, Method method) { whole_run(state, method, sample()); }
+// the full model's integrators (the reduced model converges to another answer: docs/vehicle.md)
+bool full_model(Method m) { return m != Method::reduced_default && m != Method::reduced_fixed; }
+
+void BM_Sample(benchmark::State& state, Method method) { whole_run(state, method, sample(), full_model(method)); }
 void BM_Speed(benchmark::State& state, Method method) {
   whole_run(state, method, sample(static_cast<double>(state.range(0))));
 }
@@ -248,6 +307,13 @@ SIMCAR_PEER(full_dopri);
 SIMCAR_PEER(full_implicit);
 SIMCAR_PEER(cvode_fd);
 SIMCAR_PEER(cvode_analytic);
+// CVODE at tighter tolerances: the comparison at the same accuracy (force_err_pct)
+BENCHMARK_CAPTURE(BM_Sample, cvode_analytic_rtol_3e_4, Method::cvode_analytic_rtol_3e_4)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_Sample, cvode_analytic_rtol_1e_4, Method::cvode_analytic_rtol_1e_4)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 
