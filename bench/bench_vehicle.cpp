@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <cstdio>
 #include <vector>
@@ -181,12 +182,12 @@ BENCHMARK_CAPTURE(BM_IntegratorStep, full, "full")->Unit(benchmark::kMicrosecond
 
 // --- whole runs ------------------------------------------------------------------------------
 
-void whole_run(benchmark::State& state, const simcar::Scenario& s) {
+void whole_run(benchmark::State& state, const simcar::Scenario& s, const simcar::RunOptions& options = {}) {
   double simulated = 0;
   double peak_force = 0;
   integrate::RunStats st;
   for (auto _ : state) {
-    const simcar::RunResult r = simcar::run_scenario(s, {});
+    const simcar::RunResult r = simcar::run_scenario(s, options);
     simulated += r.stats.simulated_time;
     peak_force = r.peak_axle1_left_force_lbf;
     st = r.stats;
@@ -203,6 +204,16 @@ void whole_run(benchmark::State& state, const simcar::Scenario& s) {
 // default tolerance), in-process
 void BM_SampleRunDefault(benchmark::State& state) { whole_run(state, sample()); }
 BENCHMARK(BM_SampleRunDefault)->Unit(benchmark::kMillisecond)->Iterations(3);
+// the same run writing its timeseries.csv (2,340 rows of 89 numbers) and summary.json, as
+// `simcar run` does, into a folder under the system's temporary directory
+void BM_SampleRunWritten(benchmark::State& state) {
+  simcar::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / "simcar_bench_sample_run").string();
+  whole_run(state, sample(), o);
+  std::error_code ec;
+  std::filesystem::remove_all(o.out_dir, ec);
+}
+BENCHMARK(BM_SampleRunWritten)->Unit(benchmark::kMillisecond)->Iterations(3);
 // reduced-newton at the fixed 0.5 ms (dt_s = 0.0005; the default until the adaptive step became it)
 void BM_SampleRunFixed(benchmark::State& state) {
   simcar::Scenario s = sample();
