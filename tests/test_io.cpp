@@ -1,6 +1,8 @@
 // Tests of the scenario loader (strict, with named errors) and of the run's output files.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -109,6 +111,22 @@ TEST_CASE("a run writes timeseries.csv and summary.json whole, or nothing", "[io
   CHECK_FALSE(fs::exists(bad / "summary.json"));
   fs::remove_all(dir);
   fs::remove_all(bad);
+}
+
+TEST_CASE("parallel_for: a body that throws ends the loop with its exception, not a crash", "[io]") {
+  for (int jobs : {1, 2, 4}) {
+    std::atomic<int> started{0};
+    CHECK_THROWS_WITH(parallel_for(100, jobs,
+                                   [&](int i) {
+                                     ++started;
+                                     if (i == 3) throw InputError("field", "index 3 is bad");
+                                   }),
+                      Catch::Contains("index 3 is bad"));
+    if (jobs == 1) CHECK(started == 4);  // on one thread, no index starts after the throw
+  }
+  std::vector<int> seen(50, 0);
+  parallel_for(50, 2, [&](int i) { seen[static_cast<std::size_t>(i)] += 1; });
+  CHECK(std::all_of(seen.begin(), seen.end(), [](int v) { return v == 1; }));
 }
 
 TEST_CASE("a batch gives the same results on 1 and 2 threads, in input order", "[io]") {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -14,13 +15,24 @@ void parallel_for(int n, int jobs, const std::function<void(int)>& body) {
   if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::min(jobs, std::max(n, 1));
   std::atomic<int> next{0};
+  std::mutex guard;
+  std::exception_ptr first;  // the first exception a body threw
   const auto worker = [&] {
-    for (int i = next++; i < n; i = next++) body(i);
+    for (int i = next++; i < n; i = next++) {
+      try {
+        body(i);
+      } catch (...) {  // no further index starts; rethrown once every thread has ended
+        const std::lock_guard<std::mutex> l(guard);
+        if (!first) first = std::current_exception();
+        next = n;
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (first) std::rethrow_exception(first);
 }
 
 std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items, int jobs, const Progress& progress) {

@@ -24,7 +24,8 @@ struct BatchResult {
 };
 
 /// Calls body(i) for i = 0..n-1 on up to `jobs` threads (<= 0: one per hardware thread), each
-/// index once; returns when all are done. body must not throw.
+/// index once; returns when all are done. If a body throws, no further index starts, and the
+/// first exception is rethrown once every thread has ended (the indices already started finish).
 void parallel_for(int n, int jobs, const std::function<void(int)>& body);
 
 /// Called after each run finishes (from the worker thread, serialised): done, total, failures.
