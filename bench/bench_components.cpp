@@ -145,7 +145,6 @@ void BM_TimeseriesNumber(benchmark::State& state, bool fast) {
 BENCHMARK_CAPTURE(BM_TimeseriesNumber, format_general, true);
 BENCHMARK_CAPTURE(BM_TimeseriesNumber, to_chars, false);
 
-
 }  // namespace
 
 int main(int argc, char** argv) {

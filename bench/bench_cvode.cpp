@@ -67,8 +67,14 @@ Scenario sample(double mph = 0.0) {
 // the run's duration, as run_scenario takes it: the track and the run-out after it
 double duration_of(const Scenario& s, const Prepared& p) { return run_end_in(s, p.geometry) / p.speed; }
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 struct Outcome {
-  std::array<double, 8> max{}, min{};  // each wheel's lateral force at the observations (left, right by axle)
+  // each wheel's lateral force at the observations, largest and smallest (left, right by axle);
+  // max[0] is the peak lead outer force (axle 1 left)
+  std::array<double, 8> max{-kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf};
+  std::array<double, 8> min{kInf, kInf, kInf, kInf, kInf, kInf, kInf, kInf};
+  double peak() const { return max[0]; }
   void observe(const model::Data& d) {
     for (int i = 0; i < 4; ++i)
       for (int k = 0; k < 2; ++k) {
@@ -80,7 +86,6 @@ struct Outcome {
       }
   }
   long steps = 0, evaluations = 0, jacobians = 0;
-  double peak = -std::numeric_limits<double>::infinity();
   double simulated = 0;
 };
 
@@ -92,7 +97,6 @@ Outcome run_simcar(const Scenario& s, const Prepared& p, const model::State& x0,
   const integrate::RunStats st =
       integrate::simulate(p.model, p.course(), set, duration_of(s, p), x0, [&](const integrate::Sample& smp) {
         if (!at_observation(smp.time)) return;
-        o.peak = std::max(o.peak, smp.data.wheelset[0].force_left);
         o.observe(smp.data);
       });
   o.steps = st.steps;
@@ -170,7 +174,6 @@ Outcome run_cvode(const Scenario& s, const Prepared& p, const model::State& x0, 
   const auto observe = [&](double t, N_Vector v) {
     const Eigen::Map<const model::State> x(N_VGetArrayPointer(v));
     model::evaluate(p.model, x, integrate::input_vector(user.course.inputs(t)), d);
-    o.peak = std::max(o.peak, d.wheelset[0].force_left);
     o.observe(d);
   };
   observe(0.0, y);
@@ -274,7 +277,7 @@ void whole_run(benchmark::State& state, Method method, const Scenario& s, bool a
   }
   state.counters["sim_s_per_cpu_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_wall_s"] = simulated / wall;
-  state.counters["peak_lb"] = o.peak;
+  state.counters["peak_lb"] = o.peak();
   state.counters["steps"] = static_cast<double>(o.steps);
   state.counters["evaluations"] = static_cast<double>(o.evaluations);
   state.counters["jacobians"] = static_cast<double>(o.jacobians);

@@ -43,10 +43,11 @@ char* format_general(char* first, double v, int digits) {
   }
   const double a = std::fabs(v);
   if (a < 1e-280 || a > 1e280) return slow(first, v, digits);
-  // the decimal exponent X of a: the scaled value y = a 10^(digits - 1 - X) in [10^(digits-1), 10^digits)
-  // (from the binary exponent e, a in [2^e, 2^(e+1)): floor(e log10 2) is X or X - 1, and the
-  // range check below moves it up where needed; (e 78913) >> 18 is floor(e log10 2) for
-  // |e| < 1650, without a call to log10 or floor)
+  // the decimal exponent X of a: the scaled value y = a 10^(digits - 1 - X) in [10^(digits-1), 10^digits).
+  // From the binary exponent e (a in [2^e, 2^(e+1))): x = floor(e log10 2), which (e 78913) >> 18
+  // is for every |e| < 1100 (here |e| < 931), has 10^x <= 2^e <= a < 10^(x+2), so X is x or
+  // x + 1, and y >= 10^(digits-1) (the product rounds monotonically, the power exact). What
+  // rounds up to 10^digits itself is left to std::to_chars by the range check.
   std::uint64_t bits;
   std::memcpy(&bits, &a, sizeof bits);
   const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
@@ -55,9 +56,6 @@ char* format_general(char* first, double v, int digits) {
   if (!scaled(a, digits - 1 - x, y)) return slow(first, v, digits);
   if (y >= kPow10[digits]) {
     ++x;
-    if (!scaled(a, digits - 1 - x, y)) return slow(first, v, digits);
-  } else if (y < kPow10[digits - 1]) {
-    --x;
     if (!scaled(a, digits - 1 - x, y)) return slow(first, v, digits);
   }
   if (!(y >= kPow10[digits - 1] && y < kPow10[digits])) return slow(first, v, digits);

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 #include <tuple>
 
 #include <signal.h>
@@ -581,11 +582,20 @@ StudyLock::~StudyLock() {
 
 // ---- the parts of a study and their costs ---------------------------------------------------------
 
+namespace {
+// `items` (indices into `costs`) the costliest first, ties in their given order: the order
+// of the parts' assignment and of a study's pool
+std::vector<std::size_t> costliest_first(std::vector<std::size_t> items, const std::vector<double>& costs) {
+  std::stable_sort(items.begin(), items.end(), [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
+  return items;
+}
+}  // namespace
+
 std::vector<int> assign_parts(const std::vector<double>& costs, int parts) {
   if (parts < 1) throw InputError("--shard", "the number of parts must be at least 1");
-  std::vector<std::size_t> order(costs.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
+  std::vector<std::size_t> all(costs.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const std::vector<std::size_t> order = costliest_first(std::move(all), costs);
   std::vector<double> load(static_cast<std::size_t>(parts), 0.0);
   std::vector<int> out(costs.size(), 1);
   for (std::size_t i : order) {
@@ -1186,7 +1196,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
   for (std::size_t i : to_run) items.push_back(i);
   for (std::size_t i : my_limits) items.push_back(n + i);
   for (std::size_t i : my_sweeps) items.push_back(n + nl + i);
-  std::stable_sort(items.begin(), items.end(), [&](std::size_t a, std::size_t b) { return p.costs[a] > p.costs[b]; });
+  items = costliest_first(std::move(items), p.costs);
   parallel_for(static_cast<int>(items.size()), opt.jobs, [&](int k) {
     const std::size_t item = items[static_cast<std::size_t>(k)];
     if (item < n)
