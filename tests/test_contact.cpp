@@ -218,6 +218,44 @@ TEST_CASE("a one-side lookup is the whole row's lookup on that side (between row
   }
 }
 
+TEST_CASE("a lookup's slot slopes are the interpolation's rates within a cell, 0 past the ends",
+          "[contact][geometry]") {
+  // the rates the profile law's Newton step on the rail's give uses (law.cpp): gap and angle
+  // are linear within a cell, so a difference inside the cell is exact to roundoff
+  const ContactTable& t = *aar_on_136();
+  const double step = t.rows()[1].y - t.rows()[0].y;
+  const double eps = 1e-4 * step;
+  for (double y : {t.y_min() + 0.37 * step, -0.3123, 0.0061, 0.2871, 0.3412, t.y_max() - 0.61 * step}) {
+    for (Side side : {left, right}) {
+      INFO("y " << y << " side " << side);
+      ContactRow row, lo, hi;
+      ContactTable::SlotSlopes slopes;
+      t.lookup(y, side, row, slopes);
+      t.lookup(y - eps, side, lo);
+      t.lookup(y + eps, side, hi);
+      ContactRow plain;
+      t.lookup(y, side, plain);
+      for (int k = 0; k < 2; ++k) {
+        CHECK(row.point[side][k].gap == plain.point[side][k].gap);
+        const double dg = (hi.point[side][k].gap - lo.point[side][k].gap) / (2.0 * eps);
+        const double da = (hi.point[side][k].angle - lo.point[side][k].angle) / (2.0 * eps);
+        CHECK(slopes.gap[k] == Approx(dg).epsilon(1e-6).margin(1e-9));
+        CHECK(slopes.angle[k] == Approx(da).epsilon(1e-6).margin(1e-9));
+      }
+    }
+  }
+  // past either end the lookup holds the end row: nothing changes with y
+  for (double y : {t.y_min() - 0.05, t.y_max() + 0.05}) {
+    ContactRow row;
+    ContactTable::SlotSlopes slopes;
+    t.lookup(y, left, row, slopes);
+    for (int k = 0; k < 2; ++k) {
+      CHECK(slopes.gap[k] == 0.0);
+      CHECK(slopes.angle[k] == 0.0);
+    }
+  }
+}
+
 TEST_CASE("the contact CSV has the required columns and one line per row", "[contact][geometry]") {
   const ContactTable& t = *aar_on_136();
   const std::string csv = contact_table_csv(t);

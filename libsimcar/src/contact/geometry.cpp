@@ -350,11 +350,16 @@ void ContactTable::lookup(double y, ContactRow& out) const { lookup_sides(y, lef
 
 void ContactTable::lookup(double y, Side side, ContactRow& out) const { lookup_sides(y, side, side, out); }
 
-void ContactTable::lookup_sides(double y, Side first, Side last_side, ContactRow& out) const {
+void ContactTable::lookup(double y, Side side, ContactRow& out, SlotSlopes& slopes) const {
+  lookup_sides(y, side, side, out, &slopes);
+}
+
+void ContactTable::lookup_sides(double y, Side first, Side last_side, ContactRow& out, SlotSlopes* slopes) const {
   const double y0 = rows_.front().y;
   const double step = rows_[1].y - y0;
   const double last = static_cast<double>(rows_.size() - 1);
   double t = (y - y0) / step;
+  const bool inside = t > 0.0 && t < last;  // not clamped: past the ends the end row is held
   t = t < 0.0 ? 0.0 : (t > last ? last : t);
   std::size_t i = static_cast<std::size_t>(t);
   if (i > rows_.size() - 2) i = rows_.size() - 2;
@@ -369,6 +374,12 @@ void ContactTable::lookup_sides(double y, Side first, Side last_side, ContactRow
   out.droll_dy = lerp(a.droll_dy, b.droll_dy, w);
   for (int s = first; s <= last_side; ++s)
     for (int k = 0; k < 2; ++k) lerp_point(a.point[s][k], b.point[s][k], w, out.point[s][k]);
+  if (slopes) {
+    for (int k = 0; k < 2; ++k) {
+      slopes->gap[k] = inside ? (b.point[first][k].gap - a.point[first][k].gap) / step : 0.0;
+      slopes->angle[k] = inside ? (b.point[first][k].angle - a.point[first][k].angle) / step : 0.0;
+    }
+  }
 }
 
 double ContactTable::rail_level_shift(double axle_y, double* slope) const {

@@ -120,6 +120,42 @@ void split_load(const Slots& sl, double v, const double* tau, double s, double f
   }
 }
 
+// Rate of the flange slot's outward lateral force F = N_f (sin(angle_f) - s tau_f cos(angle_f))
+// with the side's own shift x, at a load split found by split_load (approach D): the implicit
+// derivative of sum c_k (D - g_k)^(3/2) = V in x through the gaps g_k(x) and the angles
+// (e_k = cos + s tau_k sin; the Hertz constants, tau and the creep forces held), which gives
+// D' = (sum 1.5 c_k sqrt(x_k) g_k' - sum rho_k e_k' x_k^(3/2)) / sum 1.5 c_k sqrt(x_k), x_k = D - g_k,
+// rho_k = (cos/approach_k)^(3/2), N_k = rho_k x_k^(3/2), dN_k = 1.5 rho_k sqrt(x_k) (D' - g_k'),
+// and dF = dN_f (sin - s tau cos) + N_f (cos + s tau sin) angle_f'. With the flange slot alone
+// it is V angle_f' / cos^2(angle_f - atan(s tau_f)), the rate of Nadal's V tan(angle - atan tau).
+// Only the first Newton step of the rail's give uses it (solve_side in wheelset_forces): an
+// estimate, which the secant steps after it replace.
+double flange_force_rate(const Slots& sl, const double* tau, double s, double floor, double approach,
+                         const double* gap_rate, const double* angle_rate) {
+  const ContactPoint* p = sl.p;
+  double num = 0.0, den = 0.0, rho[2] = {0, 0}, xs[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const double x = approach - p[k].gap;
+    if (!(x > 0.0)) continue;
+    const double ca = sl.cos[k], sa = sl.sin[k];
+    const double e_raw = ca + s * tau[k] * sa;
+    const double e = std::max(e_raw, floor);
+    const double de = e_raw > floor ? (-sa + s * tau[k] * ca) * angle_rate[k] : 0.0;
+    const double r = ca / p[k].approach_coef;
+    rho[k] = r * std::sqrt(r);
+    xs[k] = x;
+    const double w = 1.5 * rho[k] * e * std::sqrt(x);
+    num += w * gap_rate[k] - rho[k] * de * x * std::sqrt(x);
+    den += w;
+  }
+  if (!(den > 0.0) || !(xs[flange] > 0.0)) return 0.0;
+  const double d_rate = num / den;
+  const double n_f = rho[flange] * xs[flange] * std::sqrt(xs[flange]);
+  const double dn_f = 1.5 * rho[flange] * std::sqrt(xs[flange]) * (d_rate - gap_rate[flange]);
+  const double tf = s * tau[flange];
+  return dn_f * (sl.sin[flange] - tf * sl.cos[flange]) + n_f * (sl.cos[flange] + tf * sl.sin[flange]) * angle_rate[flange];
+}
+
 struct Kinematics {
   double omega_over_v;  // 1/in
   double y_dot_over_v;
@@ -164,6 +200,9 @@ struct SideResult {
   ContactRow row;
   double cos[2] = {1, 1}, sin[2] = {0, 0};  // of the side's slots' contact angles in `row` (load_side)
   double slope = 1;                         // dyc/dy at q (load_side)
+  double q = 0;                    // the axle shift looked up (load_side)
+  ContactTable::SlotSlopes cell;   // the slots' rates per inch of yc there (load_side)
+  double flange_rate = 0;  // d flange_lateral / dx, an estimate (flange_force_rate; creep_side, when `rates`)
   double approach = std::numeric_limits<double>::quiet_NaN();  // the first pass's approach
   double normal[2] = {0, 0};
   double n13[2] = {0, 0};  // normal^(1/3)
@@ -173,7 +212,8 @@ struct SideResult {
 };
 
 void load_side(const ProfileLaw& law, int side, double q, double load, SideResult& r) {
-  law.table->lookup(law.table->rail_level_shift(q), static_cast<Side>(side), r.row);
+  ContactTable::SlotSlopes cell;
+  law.table->lookup(law.table->rail_level_shift(q), static_cast<Side>(side), r.row, cell);
   // dyc/dy, the rail-level rate of the lateral creepage: the map is piecewise linear, its slope
   // steps at every node (from 1.8 to 6.8 to 1.0 within 0.0001 in where the flange takes the
   // contact on AAR-1B/136RE), and a step in it is a step in the lateral creep force at any
@@ -183,6 +223,8 @@ void load_side(const ProfileLaw& law, int side, double q, double load, SideResul
   const double dq = law.table->rows()[1].y - law.table->rows()[0].y;
   r.slope = (law.table->rail_level_shift(q + dq) - law.table->rail_level_shift(q - dq)) / (2.0 * dq);
   const double s = side == left ? 1.0 : -1.0;
+  r.q = q;
+  r.cell = cell;
   const double tau[2] = {0.0, 0.0};
   r.approach = std::numeric_limits<double>::quiet_NaN();  // no start for the first pass
   const Slots sl(r.row.point[side]);
@@ -193,7 +235,16 @@ void load_side(const ProfileLaw& law, int side, double q, double load, SideResul
   split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &r.approach);
 }
 
-void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& kin0, SideResult& r) {
+// A wheel's rolling radius: its slots' radii weighted by their normal loads; `unloaded` where
+// neither carries load.
+double rolling_radius(const SideResult& r, int side, double unloaded) {
+  const ContactPoint* p = r.row.point[side];
+  const double sum = r.normal[0] + r.normal[1];
+  return sum > 0.0 ? (r.normal[0] * p[0].radius + r.normal[1] * p[1].radius) / sum : unloaded;
+}
+
+void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& kin0, SideResult& r,
+                bool rates = false) {
   Kinematics kin = kin0;
   kin.y_dot_over_v *= std::min(r.slope, 20.0);  // the rail-level rate, capped at the turning point
   const Slots sl(r.row.point[side], r.cos, r.sin);
@@ -209,6 +260,19 @@ void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& 
   // creep forces at the corrected normal loads
   double approach = r.approach;
   split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &approach);
+  r.flange_rate = 0.0;
+  if (rates && r.normal[flange] > 0.0) {
+    // per inch of the side's own shift x: d/dx = s (dyc/dy) d/dyc, with the map's own slope at q
+    // (the rows' rates hold between its nodes)
+    double local = 1.0;
+    law.table->rail_level_shift(r.q, &local);
+    double gap_rate[2], angle_rate[2];
+    for (int k = 0; k < 2; ++k) {
+      gap_rate[k] = s * local * r.cell.gap[k];
+      angle_rate[k] = s * local * r.cell.angle[k];
+    }
+    r.flange_rate = flange_force_rate(sl, tau, s, law.params.equilibrium_floor, approach, gap_rate, angle_rate);
+  }
   r.lateral = 0.0;
   r.flange_lateral = 0.0;
   for (int k = 0; k < 2; ++k) {
@@ -240,87 +304,82 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
   double rbar[2];
   for (int s = 0; s < 2; ++s) {
     load_side(law, s, q0[s], load[s], rigid[s]);
-    const ContactPoint* p = rigid[s].row.point[s];
-    const double* n = rigid[s].normal;
-    const double sum = n[0] + n[1];
-    rbar[s] = sum > 0.0 ? (n[0] * p[0].radius + n[1] * p[1].radius) / sum
-                        : primary(rigid[s].row, static_cast<Side>(s)).radius;
+    rbar[s] = rolling_radius(rigid[s], s, primary(rigid[s].row, static_cast<Side>(s)).radius);
   }
   const double inv_v = 1.0 / w.speed;
   const Kinematics kin{2.0 / (rbar[0] + rbar[1]), w.y_dot * inv_v, w.psi, w.psi_dot * inv_v};
 
   // the flanged rail gives way laterally: its table shift is q = q0 - F_flange(q)/K, the root
-  // of h(q) = q - q0 + F_flange(q)/K in the side's own shift (+ toward its rail). Where the
-  // flange force does not fall as the wheel moves toward its rail, h' >= 1 and the root lies
-  // between any x and x - h(x): from a start x (q0; or, on the second pass, the root found on
-  // the first) that bracket is tight, and regula falsi (Anderson-Bjorck) closes it in about 5
-  // evaluations (24 by the wide bracket and an Illinois step on every iterate, before). Where
-  // the flange force falls (the limit point of the quasi-static rail, docs/contact.md), the
-  // bracket [q0 - 4 V/K, q0] holds the root instead, since a flange's L/V stays below
-  // tan(75.96 deg) = 4. Returns the root (the side's own shift); NaN when the rail does not
-  // give way. `r` is left at the root.
-  auto solve_side = [&](int s, const Kinematics& k, SideResult& r, double start) {
+  // of h(q) = q - q0 + F_flange(q)/K in the side's own shift (+ toward its rail). The root lies
+  // in [q0 - 4 V/K, q0]: h(q0) = F/K >= 0, and h(q0 - 4 V/K) <= 0 since a flange's L/V stays
+  // below tan(75.96 deg) = 4. From the rigid position (or, on the second pass, the first
+  // pass's root, with the first pass's last rate): Newton steps, with the estimated rate of the
+  // flange force (flange_force_rate) until two points 0.005 in apart or closer both have the
+  // flange pushing, secant steps from then on (h is smooth within a cell of the
+  // piecewise-linear table, and the estimate, which holds the creep forces, is 20-30 % off).
+  // A first step back past y_f, where the flange first touches, stops at y_f: the flange force
+  // rises from 0 within a few thousandths of an inch there, so the root lies near it. A step
+  // that leaves the bracket of the points seen is replaced by regula falsi (or, with one end
+  // not yet evaluated, by x - h(x), since h' >= 1 where the flange force does not fall; by
+  // halving if that leaves it too). Until |h| < 1e-10 in. Counted on the profile-law sample
+  // run: 4.85 evaluations a solve, against 6.73 by regula falsi (Anderson-Bjorck) from the
+  // bracket [q0 - h(q0), q0] before. Where the flange force falls (the limit point of the
+  // quasi-static rail, docs/contact.md) h has more than one root in the bracket and the steps
+  // settle on one of them. Returns the root (the side's own shift); NaN when the rail does not
+  // give way. `r` is left at the root; `rate`: in, h' at `start` (second pass); out, at the root.
+  auto solve_side = [&](int s, const Kinematics& k, SideResult& r, double start, double& rate) {
     const double sg = s == left ? 1.0 : -1.0;  // the side's outward direction in y
     const double qs0 = sg * q0[s];             // the side's own shift, + toward its rail
     const double k_rail = prm.rail_lateral_stiffness;
+    const double y_f = table.flange_contact_y();  // in the side's own shift
     r = rigid[s];
-    creep_side(law, s, load[s], k, r);
+    creep_side(law, s, load[s], k, r, true);
     if (!(k_rail > 0.0 && r.flange_lateral > 0.0 && load[s] > 0.0)) return std::nan("");
     double at = qs0;  // where r was evaluated last
     const auto h = [&](double x) {
       load_side(law, s, sg * x, load[s], r);
-      creep_side(law, s, load[s], k, r);
+      creep_side(law, s, load[s], k, r, true);
       at = x;
       return x - qs0 + r.flange_lateral / k_rail;
     };
-    const double x0 = std::isfinite(start) ? std::min(start, qs0) : qs0;
-    const double h0 = x0 == qs0 ? r.flange_lateral / k_rail : h(x0);
-    const double x1 = x0 - h0, h1 = h(x1);
-    double a = x1, ha = h1, b = x0, hb = h0;  // h(a) <= 0 <= h(b)
-    if (h0 < 0.0) {
-      a = x0, ha = h0, b = x1, hb = h1;
+    double x = qs0, hx = r.flange_lateral / k_rail;
+    bool pressed = true;  // the flange pushes its rail at x
+    if (std::isfinite(start)) {
+      x = std::min(start, qs0);
+      hx = h(x);
+      pressed = r.flange_lateral > 0.0;
+    } else {
+      rate = 1.0 + r.flange_rate / k_rail;
     }
-    if (!(ha <= 0.0 && hb >= 0.0)) {  // a falling flange force: the wide bracket
-      b = qs0;
-      hb = h(b);
-      a = qs0 - 4.0 * load[s] / k_rail;
-      ha = h(a);
-    }
-    double x = hb == 0.0 ? b : a;
-    int replaced = 0;  // the end the last iterate replaced: +1 b, -1 a
-    for (int it = 0; it < 60 && ha < 0.0 && hb > 0.0; ++it) {
-      x = (a * hb - b * ha) / (hb - ha);
-      const double hx = h(x);
-      if (std::fabs(hx) < 1e-10 || b - a < 1e-12) break;
-      // Anderson-Bjorck: when the same end is replaced twice running, the end kept has its
-      // value scaled by 1 - hx/h(end replaced) (by 1/2 where that is not positive), so that
-      // the kept end moves too
-      if (hx > 0.0) {
-        if (replaced == +1) {
-          const double m = 1.0 - hx / hb;
-          ha *= m > 0.0 ? m : 0.5;
-        }
-        b = x;
-        hb = hx;
-        replaced = +1;
-      } else {
-        if (replaced == -1) {
-          const double m = 1.0 - hx / ha;
-          hb *= m > 0.0 ? m : 0.5;
-        }
-        a = x;
-        ha = hx;
-        replaced = -1;
+    double a = qs0 - 4.0 * load[s] / k_rail, b = qs0;  // h(a) <= 0 <= h(b)
+    double ha = std::nan(""), hb = std::nan("");         // NaN: not evaluated
+    if (hx > 0.0) b = x, hb = hx; else a = x, ha = hx;
+    for (int it = 0; it < 60 && std::fabs(hx) >= 1e-10 && b - a > 1e-12; ++it) {
+      double xn = rate > 0.0 ? x - hx / rate : a;
+      if (it == 0 && xn < y_f && y_f < x) xn = y_f;
+      if (!(xn > a && xn < b)) {
+        if (std::isfinite(ha) && std::isfinite(hb)) xn = (a * hb - b * ha) / (hb - ha);
+        else xn = x - hx;  // h' >= 1 where the flange force does not fall
+        if (!(xn > a && xn < b)) xn = 0.5 * (a + b);
       }
+      const bool was_pressed = pressed;
+      const double hn = h(xn);
+      pressed = r.flange_lateral > 0.0;
+      const double secant = (hn - hx) / (xn - x);
+      rate = was_pressed && pressed && std::fabs(xn - x) < 5e-3 && secant > 0.0 ? secant
+                                                                                : 1.0 + r.flange_rate / k_rail;
+      if (hn > 0.0) b = xn, hb = hn; else a = xn, ha = hn;
+      x = xn;
+      hx = hn;
     }
     if (at != x) h(x);
     return x;
   };
   SideResult res[2];
-  double root[2];
+  double root[2], rate[2] = {1.0, 1.0};
   bool gave = false;
   for (int s = 0; s < 2; ++s) {
-    root[s] = solve_side(s, kin, res[s], std::nan(""));
+    root[s] = solve_side(s, kin, res[s], std::nan(""), rate[s]);
     gave = gave || std::isfinite(root[s]);
   }
   if (gave) {
@@ -328,13 +387,9 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
     // omega once more from the load-weighted radii of the contacts found (one correction, no
     // iteration: the result stays a continuous function of the state), and both sides again
     double rb[2];
-    for (int s = 0; s < 2; ++s) {
-      const ContactPoint* p = res[s].row.point[s];
-      const double sum = res[s].normal[0] + res[s].normal[1];
-      rb[s] = sum > 0.0 ? (res[s].normal[0] * p[0].radius + res[s].normal[1] * p[1].radius) / sum : rbar[s];
-    }
+    for (int s = 0; s < 2; ++s) rb[s] = rolling_radius(res[s], s, rbar[s]);
     const Kinematics kin2{2.0 / (rb[0] + rb[1]), kin.y_dot_over_v, kin.psi, kin.psi_dot_over_v};
-    for (int s = 0; s < 2; ++s) solve_side(s, kin2, res[s], root[s]);
+    for (int s = 0; s < 2; ++s) solve_side(s, kin2, res[s], root[s], rate[s]);
   }
 
   wheelrail::WheelsetForces out;

@@ -114,6 +114,15 @@ class ContactTable {
   /// The same, with only the points of `side` (the row's own fields and point[side]; the other
   /// side's points are left as they were): half the interpolation, for a law that needs one side.
   void lookup(double y, Side side, ContactRow& out) const;
+  /// Rates of change of a side's two slots in the cell that holds yc, per inch of yc: the
+  /// slopes of the linear interpolation (0 past the table's ends, where the lookup holds the
+  /// end row). For a law's Newton step on the rail's give (law.cpp).
+  struct SlotSlopes {
+    double gap[2] = {0, 0};
+    double angle[2] = {0, 0};
+  };
+  /// lookup(y, side, out), and the slopes of that side's slots at y.
+  void lookup(double y, Side side, ContactRow& out, SlotSlopes& slopes) const;
   ContactRow at(double y) const {
     ContactRow r;
     lookup(y, r);
@@ -133,7 +142,7 @@ class ContactTable {
 
  private:
   // the row fields and the points of sides first..last at yc = y (both lookups)
-  void lookup_sides(double y, Side first, Side last, ContactRow& out) const;
+  void lookup_sides(double y, Side first, Side last, ContactRow& out, SlotSlopes* slopes = nullptr) const;
   ContactSetup setup_;
   std::vector<ContactRow> rows_;
   double wheel_split_y_;

@@ -27,8 +27,9 @@
 ///   t); the axle yaw moment on the rails: sum Y_i F_x,i (F_x on the wheel).
 ///
 /// Rail compliance: each flanged rail deflects outward by F_flange/K (rail_lateral_stiffness),
-/// F_flange the flange slot's lateral force, found per side by regula falsi on
-/// h(q) = q - q0 + F_flange(q)/K; the table is looked up at the deflected shift. Past the
+/// F_flange the flange slot's lateral force, found per side as the root of
+/// h(q) = q - q0 + F_flange(q)/K (Newton and secant steps inside a bracket, to |h| < 1e-10 in;
+/// law.cpp); the table is looked up at the deflected shift. Past the
 /// table's end (the rigid climb limit) the lookup holds the last row: the flange force stops
 /// growing, like the approximate law's cap. Where a rail gave way, omega is taken once more
 /// from the contacts found (the rigid positions' radii are those of a wheel further up its
