@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "simcar/contact/law.hpp"
 #include "simcar/contact/profile.hpp"
 #include "simcar/core/error.hpp"
+#include "simcar/core/math.hpp"
 
 using namespace simcar;
 using namespace simcar::contact;
@@ -382,6 +385,26 @@ TEST_CASE("FASTSIM against CONTACT's published example (user guide, example fast
   // Kalker's own three flexibilities (no blending): 0.9 % above
   const CreepForce k = fastsim({a, b}, n, mu, g, c, xi, eta, phi, 200, 200);
   CHECK(k.fy / (mu * n) == Approx(-0.648).margin(1e-3));
+}
+
+TEST_CASE("cube_root is std::cbrt within 3 ulp over the doubles, and std::cbrt outside them", "[contact][math]") {
+  // the profile law's load split uses it (law.cpp); random magnitudes from 1e-300 to 1e300 and
+  // mantissas at every 1/1000 over exponents -100..100, as the scratch check that set the bound
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> decade(-300.0, 300.0);
+  double worst = 0.0;
+  for (int k = 0; k < 400000; ++k) {
+    const double x = k % 2 ? std::pow(10.0, decade(gen)) : std::ldexp(1.0 + (k % 1000) / 1000.0, (k / 2) % 201 - 100);
+    const double ref = std::cbrt(x);
+    worst = std::max(worst, std::fabs(cube_root(x) - ref) / ref);
+  }
+  CHECK(worst <= 3.0 * std::numeric_limits<double>::epsilon());
+  CHECK(cube_root(27.0) == Approx(3.0).epsilon(1e-15));
+  CHECK(cube_root(0.0) == 0.0);
+  CHECK(cube_root(-8.0) == -2.0);
+  CHECK(cube_root(1e-310) == std::cbrt(1e-310));  // subnormal: std::cbrt
+  CHECK(std::isinf(cube_root(std::numeric_limits<double>::infinity())));
+  CHECK(std::isnan(cube_root(std::nan(""))));
 }
 
 TEST_CASE("cubic saturation: linear at small force, mu N from beta = 3", "[contact][creep]") {

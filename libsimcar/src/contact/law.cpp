@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "simcar/core/error.hpp"
+#include "simcar/core/math.hpp"
 
 namespace simcar::contact {
 
@@ -75,7 +76,7 @@ void split_load(const Slots& sl, double v, const double* tau, double s, double f
   const int i = p[flange].gap < p[tread].gap ? flange : tread;
   const int j = 1 - i;
   const double q = v / c[i];
-  const double alone = std::cbrt(q * q);  // D - g_i with slot i alone
+  const double alone = cube_root(q * q);  // D - g_i with slot i alone
   const double d_up = p[i].gap + alone;
   if (p[j].gap >= d_up) {
     n[i] = v / e[i];
@@ -95,7 +96,7 @@ void split_load(const Slots& sl, double v, const double* tau, double s, double f
     d = *start;
   } else {
     const double share = c[i] / (c[i] + c[j]);
-    d = p[j].gap + alone * std::cbrt(share * share);  // d_lo
+    d = p[j].gap + alone * cube_root(share * share);  // d_lo
   }
   for (int it = 0; it < 30; ++it) {
     double h = -v, dh = 0.0;
