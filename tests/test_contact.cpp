@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <random>
@@ -257,6 +258,100 @@ TEST_CASE("a lookup's slot slopes are the interpolation's rates within a cell, 0
       CHECK(slopes.angle[k] == 0.0);
     }
   }
+}
+
+namespace {
+// CONTACT's reference output for the Manchester benchmark, case A-2.2 (tests/data/mbench/README.md)
+struct ContactCase {
+  double y_mm, yaw, roll, rise_mm, flanging_lateral_mm, flanging_angle, flanging_wheel_y_mm, other_lateral_mm,
+      other_angle, other_wheel_y_mm;
+};
+std::vector<ContactCase> contact_reference() {
+  std::ifstream in(std::string(SIMCAR_SOURCE_DIR) + "/tests/data/mbench/contact_reference.csv");
+  REQUIRE(in);
+  std::vector<ContactCase> out;
+  std::string line;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      header = true;
+      continue;
+    }
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    ContactCase c{};
+    fields >> c.y_mm >> c.yaw >> c.roll >> c.rise_mm >> c.flanging_lateral_mm >> c.flanging_angle >>
+        c.flanging_wheel_y_mm >> c.other_lateral_mm >> c.other_angle >> c.other_wheel_y_mm;
+    REQUIRE(fields);
+    out.push_back(c);
+  }
+  return out;
+}
+}  // namespace
+
+// The peer check of issue #17 for contact geometry: S1002 on UIC60 at 1:40, simcar's rigid,
+// unyawed table against CONTACT's elastic solution of the yawed wheelset (10 kN a wheel, yaw
+// 2.4 mrad per mm of shift). Where the contact point moves smoothly with the shift the two agree
+// closely; where it jumps (the nearly conformal centre, the step to the flange root, the flange)
+// the elastic patch spans the jump and its reference point lies between the rigid ones, so
+// there the test asks only that the jumps fall between the same shifts. The bounds are the
+// agreement found (docs/contact.md, Peer comparison), rounded up: a change to the geometry that
+// moves it fails.
+TEST_CASE("contact geometry against CONTACT on the Manchester benchmark (S1002 on UIC60 1:40)",
+          "[contact][geometry]") {
+  const std::string dir = std::string(SIMCAR_SOURCE_DIR) + "/tests/data/mbench";
+  ContactSetup setup;
+  setup.gauge_in = 1435.0 / 25.4;
+  setup.gauge_depth_in = 14.0 / 25.4;
+  setup.rail_cant = 0.0;  // the rail profile is already inclined
+  setup.back_to_back_in = 1360.0 / 25.4;
+  setup.flange_back_to_tape_line_in = 70.0 / 25.4;
+  setup.wheel_radius_in = 460.0 / 25.4;
+  setup.y_max_in = 0.6;
+  const ContactTable t = build_contact_table(load_profile(dir + "/wheel-s1002.csv", ProfileKind::wheel),
+                                             load_profile(dir + "/rail-uic60-1in40.csv", ProfileKind::rail), setup);
+  const std::vector<ContactCase> ref = contact_reference();
+  REQUIRE(ref.size() == 21);
+  const double height0 = t.at(0.0).height;
+  struct Ours {
+    double flanging_lateral_mm, flanging_angle, other_lateral_mm, other_angle, roll, rise_mm;
+  };
+  std::vector<Ours> ours;
+  for (const ContactCase& c : ref) {
+    const ContactRow row = t.at(t.rail_level_shift(c.y_mm / 25.4));  // toward simcar's left rail
+    const ContactPoint &f = primary(row, left), &o = primary(row, right);
+    ours.push_back({f.lateral * 25.4, f.angle, o.lateral * 25.4, o.angle, std::fabs(row.roll),
+                    (row.height - height0) * 25.4});
+  }
+  int smooth = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const ContactCase& c = ref[i];
+    const Ours& m = ours[i];
+    INFO("shift " << c.y_mm << " mm: flanging wheel at " << m.flanging_lateral_mm << " mm (CONTACT "
+                  << c.flanging_lateral_mm << "), angle " << m.flanging_angle << " (" << c.flanging_angle
+                  << "); other wheel at " << m.other_lateral_mm << " (" << c.other_lateral_mm << "), angle "
+                  << m.other_angle << " (" << c.other_angle << "); roll " << m.roll << " (" << c.roll << "); rise "
+                  << m.rise_mm << " (" << c.rise_mm << ")");
+    // the contact's jumps: between the same shifts in both codes
+    if (i > 0) {
+      const bool jumps = std::fabs(c.flanging_lateral_mm - ref[i - 1].flanging_lateral_mm) > 5.0;
+      CHECK((std::fabs(m.flanging_lateral_mm - ours[i - 1].flanging_lateral_mm) > 5.0) == jumps);
+    }
+    // a smooth case: CONTACT's contact moves by less than 1.5 mm to each neighbour
+    bool is_smooth = true;
+    for (std::size_t j : {i - 1, i + 1})
+      if (j < ref.size() && std::fabs(ref[j].flanging_lateral_mm - c.flanging_lateral_mm) > 1.5) is_smooth = false;
+    if (!is_smooth) continue;
+    ++smooth;
+    CHECK(m.flanging_lateral_mm == Approx(c.flanging_lateral_mm).margin(0.1));
+    CHECK(m.flanging_angle == Approx(c.flanging_angle).epsilon(0.01));
+    CHECK(m.other_lateral_mm == Approx(c.other_lateral_mm).margin(0.25));
+    CHECK(m.other_angle == Approx(c.other_angle).epsilon(0.05));
+    CHECK(m.roll == Approx(c.roll).epsilon(0.05));
+    CHECK(m.rise_mm == Approx(c.rise_mm).margin(0.1));
+  }
+  CHECK(smooth == 14);  // 1.5-4.0, 5.5 and 7.0-10.0 mm
 }
 
 TEST_CASE("the contact CSV has the required columns and one line per row", "[contact][geometry]") {
