@@ -264,7 +264,7 @@ namespace {
 // CONTACT's reference output for the Manchester benchmark, case A-2.2 (tests/data/mbench/README.md)
 struct ContactCase {
   double y_mm, yaw, roll, rise_mm, flanging_lateral_mm, flanging_angle, flanging_wheel_y_mm, other_lateral_mm,
-      other_angle, other_wheel_y_mm;
+      other_angle, other_wheel_y_mm, flanging_normal_n, flanging_approach_mm;
 };
 std::vector<ContactCase> contact_reference() {
   std::ifstream in(std::string(SIMCAR_SOURCE_DIR) + "/tests/data/mbench/contact_reference.csv");
@@ -282,7 +282,8 @@ std::vector<ContactCase> contact_reference() {
     std::istringstream fields(line);
     ContactCase c{};
     fields >> c.y_mm >> c.yaw >> c.roll >> c.rise_mm >> c.flanging_lateral_mm >> c.flanging_angle >>
-        c.flanging_wheel_y_mm >> c.other_lateral_mm >> c.other_angle >> c.other_wheel_y_mm;
+        c.flanging_wheel_y_mm >> c.other_lateral_mm >> c.other_angle >> c.other_wheel_y_mm >> c.flanging_normal_n >>
+        c.flanging_approach_mm;
     REQUIRE(fields);
     out.push_back(c);
   }
@@ -309,20 +310,24 @@ TEST_CASE("contact geometry against CONTACT on the Manchester benchmark (S1002 o
   setup.flange_back_to_tape_line_in = 70.0 / 25.4;
   setup.wheel_radius_in = 460.0 / 25.4;
   setup.y_max_in = 0.6;
+  setup.material.poisson = 0.28;  // CONTACT's: G = 82,000 N/mm^2, so E = 2 G (1 + nu)
+  setup.material.youngs_modulus_psi = 2.0 * 82000.0 * 1.28 / 6.894757e-3;
   const ContactTable t = build_contact_table(load_profile(dir + "/wheel-s1002.csv", ProfileKind::wheel),
                                              load_profile(dir + "/rail-uic60-1in40.csv", ProfileKind::rail), setup);
   const std::vector<ContactCase> ref = contact_reference();
   REQUIRE(ref.size() == 21);
   const double height0 = t.at(0.0).height;
   struct Ours {
-    double flanging_lateral_mm, flanging_angle, other_lateral_mm, other_angle, roll, rise_mm;
+    double flanging_lateral_mm, flanging_angle, other_lateral_mm, other_angle, roll, rise_mm, approach_mm;
   };
   std::vector<Ours> ours;
   for (const ContactCase& c : ref) {
     const ContactRow row = t.at(t.rail_level_shift(c.y_mm / 25.4));  // toward simcar's left rail
     const ContactPoint &f = primary(row, left), &o = primary(row, right);
+    // Hertz's approach at CONTACT's normal force (N to lb)
+    const double approach_mm = f.approach_coef * std::pow(c.flanging_normal_n / 4.4482216, 2.0 / 3.0) * 25.4;
     ours.push_back({f.lateral * 25.4, f.angle, o.lateral * 25.4, o.angle, std::fabs(row.roll),
-                    (row.height - height0) * 25.4});
+                    (row.height - height0) * 25.4, approach_mm});
   }
   int smooth = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
@@ -332,7 +337,8 @@ TEST_CASE("contact geometry against CONTACT on the Manchester benchmark (S1002 o
                   << c.flanging_lateral_mm << "), angle " << m.flanging_angle << " (" << c.flanging_angle
                   << "); other wheel at " << m.other_lateral_mm << " (" << c.other_lateral_mm << "), angle "
                   << m.other_angle << " (" << c.other_angle << "); roll " << m.roll << " (" << c.roll << "); rise "
-                  << m.rise_mm << " (" << c.rise_mm << ")");
+                  << m.rise_mm << " (" << c.rise_mm << "); approach " << m.approach_mm << " ("
+                  << c.flanging_approach_mm << ")");
     // the contact's jumps: between the same shifts in both codes
     if (i > 0) {
       const bool jumps = std::fabs(c.flanging_lateral_mm - ref[i - 1].flanging_lateral_mm) > 5.0;
@@ -350,6 +356,7 @@ TEST_CASE("contact geometry against CONTACT on the Manchester benchmark (S1002 o
     CHECK(m.other_angle == Approx(c.other_angle).epsilon(0.05));
     CHECK(m.roll == Approx(c.roll).epsilon(0.05));
     CHECK(m.rise_mm == Approx(c.rise_mm).margin(0.1));
+    CHECK(m.approach_mm == Approx(c.flanging_approach_mm).epsilon(0.01));
   }
   CHECK(smooth == 14);  // 1.5-4.0, 5.5 and 7.0-10.0 mm
 }

@@ -46,6 +46,9 @@ def cases(path):
             v = lines[i + 1].split()
             w = lines[i + 4].split()
             out[-1]["patches"].append({"ytr": float(v[1]), "delta": float(v[3]), "yw": float(w[1])})
+        if l.strip().startswith("FN ") and "FX" in l and "FS" in l:
+            out[-1]["patches"][-1]["fn"] = float(lines[i + 1].split()[0])
+            out[-1]["patches"][-1]["approach"] = float(lines[i + 3].split()[3])
     return out
 
 
@@ -71,15 +74,16 @@ def main(src):
                 "# mbench_a22_right.ref_out): per lateral shift, the contact reference point of the flanging wheel\n"
                 "# (CONTACT's right wheel) and of the other wheel (its left), in mm and rad, distances from the\n"
                 "# track centre line; angles as magnitudes; the wheelset's prescribed roll and yaw (magnitudes) and\n"
-                "# its height above the centred position (mm, up). See README.md.\n")
+                "# its height above the centred position (mm, up); the flanging wheel's normal force (N) and\n"
+                "# elastic approach (mm) in CONTACT's solution. See README.md.\n")
         f.write("y_mm,yaw_rad,roll_rad,rise_mm,flanging_lateral_mm,flanging_angle_rad,flanging_wheel_y_mm,"
-                "other_lateral_mm,other_angle_rad,other_wheel_y_mm\n")
+                "other_lateral_mm,other_angle_rad,other_wheel_y_mm,flanging_normal_N,flanging_approach_mm\n")
         z0 = left[0]["z"]
         for cl, cr in zip(left, right):
             pf, po = cr["patches"][0], cl["patches"][0]
-            f.write("%.2f,%.4e,%.4e,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n" % (
+            f.write("%.2f,%.4e,%.4e,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5g,%.4e\n" % (
                 cl["y"], abs(cl["yaw"]), abs(cl["roll"]), z0 - cl["z"], abs(pf["ytr"]), abs(pf["delta"]), pf["yw"],
-                abs(po["ytr"]), abs(po["delta"]), -po["yw"]))
+                abs(po["ytr"]), abs(po["delta"]), -po["yw"], pf["fn"], pf["approach"]))
 
 
 if __name__ == "__main__":
