@@ -1,10 +1,10 @@
 # apps/: thin command-line drivers over the library. apps/simcar/ is the `simcar` command:
 # main.cpp (the command line, read with CLI11), commands/*.cpp (one subcommand each), cli.cpp
-# (what they share), report.cpp and envelope_page.cpp (a study's report.html and an envelope's
-# envelope.html, layout only: the comparison with the report's stated results is
-# run/expected.hpp's).
+# (what they share), report.cpp, envelope_page.cpp and contact_page.cpp (a study's report.html,
+# an envelope's envelope.html and a contact table's contact.html, layout only: the comparison
+# with the report's stated results is run/expected.hpp's).
 
-# --- the HTML pages' scripts (report.html, envelope.html) ------------------------------------
+# --- the HTML pages' scripts (report.html, envelope.html, contact.html) ------------------------------------
 # Chart.js 3 from Debian's libjs-chart.js, the shared plotting (simcar/plot.js) and each page's
 # own script are embedded at configure time into generated/page_scripts.hpp, so that each page
 # stays one file that works offline. Nothing is downloaded.
@@ -20,7 +20,8 @@ simcar_embed_scripts("${CMAKE_CURRENT_BINARY_DIR}/generated/page_scripts.hpp"
                      ChartJs "${SIMCAR_CHARTJS}"
                      PlotJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/plot.js"
                      ReportPageJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/report_page.js"
-                     EnvelopePageJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/envelope_page.js")
+                     EnvelopePageJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/envelope_page.js"
+                     ContactPageJs "${CMAKE_CURRENT_SOURCE_DIR}/simcar/contact_page.js")
 # --- end of the pages' scripts -----------------------------------------------------------------
 
 add_executable(simcar_cli
@@ -37,7 +38,8 @@ add_executable(simcar_cli
   simcar/commands/verdicts.cpp
   simcar/commands/info.cpp
   simcar/report.cpp
-  simcar/envelope_page.cpp)
+  simcar/envelope_page.cpp
+  simcar/contact_page.cpp)
 set_target_properties(simcar_cli PROPERTIES OUTPUT_NAME simcar)
 target_include_directories(simcar_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 find_package(nlohmann_json 3.2 REQUIRED)

@@ -77,6 +77,12 @@ if(TARGET simcar_cli)
       COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM} -DPYTHON=${SIMCAR_PAGE_PYTHON}
               -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/envelope-page -P ${CMAKE_CURRENT_SOURCE_DIR}/run_envelope_page.cmake)
     set_tests_properties(report.envelope_page_in_chromium PROPERTIES TIMEOUT 300)
+    # simcar contact-table's page (the shipped AAR-1B wheel on 132RE rail)
+    add_test(NAME report.contact_page_in_chromium
+      COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCHROMIUM=${CHROMIUM} -DPYTHON=${SIMCAR_PAGE_PYTHON}
+              -DPROFILES=${PROJECT_SOURCE_DIR}/examples/profiles
+              -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/contact-page -P ${CMAKE_CURRENT_SOURCE_DIR}/run_contact_page.cmake)
+    set_tests_properties(report.contact_page_in_chromium PROPERTIES TIMEOUT 300)
   else()
     message(STATUS "chromium not found: the report page test is not built (bash .ci/test.sh installs it)")
   endif()

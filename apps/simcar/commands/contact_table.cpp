@@ -1,9 +1,11 @@
-// simcar contact-table: the contact geometry of two profiles (contact/geometry.hpp); DIR/contact.csv.
+// simcar contact-table: the contact geometry of two profiles (contact/geometry.hpp); DIR/contact.csv
+// and its plots, DIR/contact.html (contact_page.hpp).
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 
 #include "../cli.hpp"
+#include "../contact_page.hpp"
 #include "simcar/simcar.hpp"
 
 namespace simcar::cli {
@@ -41,7 +43,10 @@ int contact_table(const ContactArgs& a) {
               a.rail.c_str(), setup.gauge_in, setup.rail_cant);
   std::printf("  flange contact at a shift of %.4f in, flange angle %.1f deg\n", t.flange_contact_y(),
               units::rad_to_deg(t.flange_max_angle()));
-  if (!a.out.empty()) write_output(a.out, "contact.csv", csv);
+  if (!a.out.empty()) {
+    write_output(a.out, "contact.csv", csv);
+    write_output(a.out, "contact.html", contact_page_html(t, a.wheel, a.rail));
+  }
   return 0;
 }
 
@@ -50,13 +55,14 @@ int contact_table(const ContactArgs& a) {
 Action add_contact_table(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "contact-table",
-      "The contact geometry of a wheelset on two rails from their profiles (docs/contact.md); DIR/contact.csv.");
+      "The contact geometry of a wheelset on two rails from their profiles (docs/contact.md); DIR/contact.csv and "
+      "its plots, DIR/contact.html.");
   auto a = std::make_shared<ContactArgs>();
   add_value(*app, "--wheel", a->wheel, "W.csv", "the wheel profile (needed; examples/profiles/)");
   add_value(*app, "--rail", a->rail, "R.csv", "the rail profile (needed)");
   add_value(*app, "--gauge", a->gauge, "G", "the track gauge, 54-60 in");
   add_value(*app, "--cant", a->cant, "1:N|0", "the rail cant, 1:N (N 5-1000) or 0 for upright rails");
-  add_value(*app, "--out", a->out, "DIR", "write DIR/contact.csv");
+  add_value(*app, "--out", a->out, "DIR", "write DIR/contact.csv and DIR/contact.html");
   return [a] { return contact_table(*a); };
 }
 
