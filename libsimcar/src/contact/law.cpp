@@ -129,8 +129,8 @@ void split_load(const Slots& sl, double v, const double* tau, double s, double f
 // rho_k = (cos/approach_k)^(3/2), N_k = rho_k x_k^(3/2), dN_k = 1.5 rho_k sqrt(x_k) (D' - g_k'),
 // and dF = dN_f (sin - s tau cos) + N_f (cos + s tau sin) angle_f'. With the flange slot alone
 // it is V angle_f' / cos^2(angle_f - atan(s tau_f)), the rate of Nadal's V tan(angle - atan tau).
-// Only the first Newton step of the rail's give uses it (solve_side in wheelset_forces): an
-// estimate, which the secant steps after it replace.
+// The Newton steps of the rail's give use it (solve_side in wheelset_forces) until secant steps,
+// which need no estimate, take over.
 double flange_force_rate(const Slots& sl, const double* tau, double s, double floor, double approach,
                          const double* gap_rate, const double* angle_rate) {
   const ContactPoint* p = sl.p;
