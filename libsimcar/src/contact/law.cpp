@@ -201,10 +201,11 @@ struct SideResult {
   ContactRow row;
   double cos[2] = {1, 1}, sin[2] = {0, 0};  // of the side's slots' contact angles in `row` (load_side)
   double slope = 1;                         // dyc/dy at q (load_side)
-  double q = 0;                    // the axle shift looked up (load_side)
-  ContactTable::SlotSlopes cell;   // the slots' rates per inch of yc there (load_side)
-  double flange_rate = 0;  // d flange_lateral / dx, an estimate (flange_force_rate; creep_side, when `rates`)
-  double approach = std::numeric_limits<double>::quiet_NaN();  // the first pass's approach
+  double q = 0;                   // the axle shift looked up (load_side)
+  ContactTable::SlotSlopes cell;  // the slots' rates per inch of yc there (load_side)
+  double approach = std::numeric_limits<double>::quiet_NaN();        // the first pass's approach
+  double split_approach = std::numeric_limits<double>::quiet_NaN();  // the second pass's (creep_side)
+  double tau[2] = {0, 0};  // the tangential-to-normal ratios the second pass split with (creep_side)
   double normal[2] = {0, 0};
   double n13[2] = {0, 0};  // normal^(1/3)
   double xi[2] = {0, 0}, eta[2] = {0, 0}, spin[2] = {0, 0}, fx[2] = {0, 0}, ft[2] = {0, 0};
@@ -213,8 +214,7 @@ struct SideResult {
 };
 
 void load_side(const ProfileLaw& law, int side, double q, double load, SideResult& r) {
-  ContactTable::SlotSlopes cell;
-  law.table->lookup(law.table->rail_level_shift(q), static_cast<Side>(side), r.row, cell);
+  law.table->lookup(law.table->rail_level_shift(q), static_cast<Side>(side), r.row, r.cell);
   // dyc/dy, the rail-level rate of the lateral creepage: the map is piecewise linear, its slope
   // steps at every node (from 1.8 to 6.8 to 1.0 within 0.0001 in where the flange takes the
   // contact on AAR-1B/136RE), and a step in it is a step in the lateral creep force at any
@@ -225,7 +225,6 @@ void load_side(const ProfileLaw& law, int side, double q, double load, SideResul
   r.slope = (law.table->rail_level_shift(q + dq) - law.table->rail_level_shift(q - dq)) / (2.0 * dq);
   const double s = side == left ? 1.0 : -1.0;
   r.q = q;
-  r.cell = cell;
   const double tau[2] = {0.0, 0.0};
   r.approach = std::numeric_limits<double>::quiet_NaN();  // no start for the first pass
   const Slots sl(r.row.point[side]);
@@ -244,8 +243,7 @@ double rolling_radius(const SideResult& r, int side, double unloaded) {
   return sum > 0.0 ? (r.normal[0] * p[0].radius + r.normal[1] * p[1].radius) / sum : unloaded;
 }
 
-void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& kin0, SideResult& r,
-                bool rates = false) {
+void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& kin0, SideResult& r) {
   Kinematics kin = kin0;
   kin.y_dot_over_v *= std::min(r.slope, 20.0);  // the rail-level rate, capped at the turning point
   const Slots sl(r.row.point[side], r.cos, r.sin);
@@ -259,21 +257,10 @@ void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& 
   }
   // pass 2: the vertical equilibrium with the tangential forces (Nadal's balance), then the
   // creep forces at the corrected normal loads
-  double approach = r.approach;
-  split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &approach);
-  r.flange_rate = 0.0;
-  if (rates && r.normal[flange] > 0.0) {
-    // per inch of the side's own shift x: d/dx = s (dyc/dy) d/dyc, with the map's own slope at q
-    // (the rows' rates hold between its nodes)
-    double local = 1.0;
-    law.table->rail_level_shift(r.q, &local);
-    double gap_rate[2], angle_rate[2];
-    for (int k = 0; k < 2; ++k) {
-      gap_rate[k] = s * local * r.cell.gap[k];
-      angle_rate[k] = s * local * r.cell.angle[k];
-    }
-    r.flange_rate = flange_force_rate(sl, tau, s, law.params.equilibrium_floor, approach, gap_rate, angle_rate);
-  }
+  r.split_approach = r.approach;
+  r.tau[0] = tau[0];
+  r.tau[1] = tau[1];
+  split_load(sl, load, tau, s, law.params.equilibrium_floor, r.normal, r.n13, &r.split_approach);
   r.lateral = 0.0;
   r.flange_lateral = 0.0;
   for (int k = 0; k < 2; ++k) {
@@ -288,6 +275,23 @@ void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& 
     r.lateral += fl;
     if (k == flange) r.flange_lateral = std::max(0.0, s * fl);
   }
+}
+
+// d flange_lateral / dx of a side evaluated by load_side and creep_side (x its own shift), the
+// estimate of flange_force_rate; 0 where the flange slot carries nothing. Per inch of x,
+// d/dx = s (dyc/dy) d/dyc, with the map's own slope at q (the rows' rates hold between its nodes).
+double flange_rate(const ProfileLaw& law, int side, const SideResult& r) {
+  if (!(r.normal[flange] > 0.0)) return 0.0;
+  const double s = side == left ? 1.0 : -1.0;
+  double local = 1.0;
+  law.table->rail_level_shift(r.q, &local);
+  double gap_rate[2], angle_rate[2];
+  for (int k = 0; k < 2; ++k) {
+    gap_rate[k] = s * local * r.cell.gap[k];
+    angle_rate[k] = s * local * r.cell.angle[k];
+  }
+  const Slots sl(r.row.point[side], r.cos, r.sin);
+  return flange_force_rate(sl, r.tau, s, law.params.equilibrium_floor, r.split_approach, gap_rate, angle_rate);
 }
 
 }  // namespace
@@ -334,12 +338,13 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
     const double k_rail = prm.rail_lateral_stiffness;
     const double y_f = table.flange_contact_y();  // in the side's own shift
     r = rigid[s];
-    creep_side(law, s, load[s], k, r, true);
+    creep_side(law, s, load[s], k, r);
     if (!(k_rail > 0.0 && r.flange_lateral > 0.0 && load[s] > 0.0)) return std::nan("");
+    const auto estimated_rate = [&] { return 1.0 + flange_rate(law, s, r) / k_rail; };  // h' at r's point
     double at = qs0;  // where r was evaluated last
     const auto h = [&](double x) {
       load_side(law, s, sg * x, load[s], r);
-      creep_side(law, s, load[s], k, r, true);
+      creep_side(law, s, load[s], k, r);
       at = x;
       return x - qs0 + r.flange_lateral / k_rail;
     };
@@ -350,7 +355,7 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
       hx = h(x);
       pressed = r.flange_lateral > 0.0;
     } else {
-      rate = 1.0 + r.flange_rate / k_rail;
+      rate = estimated_rate();
     }
     double a = qs0 - 4.0 * load[s] / k_rail, b = qs0;  // h(a) <= 0 <= h(b)
     double ha = std::nan(""), hb = std::nan("");         // NaN: not evaluated
@@ -367,8 +372,7 @@ wheelrail::WheelsetForces wheelset_forces(const ProfileLaw& law, const wheelrail
       const double hn = h(xn);
       pressed = r.flange_lateral > 0.0;
       const double secant = (hn - hx) / (xn - x);
-      rate = was_pressed && pressed && std::fabs(xn - x) < 5e-3 && secant > 0.0 ? secant
-                                                                                : 1.0 + r.flange_rate / k_rail;
+      rate = was_pressed && pressed && std::fabs(xn - x) < 5e-3 && secant > 0.0 ? secant : estimated_rate();
       if (hn > 0.0) b = xn, hb = hn; else a = xn, ha = hn;
       x = xn;
       hx = hn;

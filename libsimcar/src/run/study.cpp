@@ -13,8 +13,8 @@
 #include <set>
 #include <sstream>
 #include <thread>
-#include <utility>
 #include <tuple>
+#include <utility>
 
 #include <signal.h>
 #include <unistd.h>
