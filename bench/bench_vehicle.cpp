@@ -224,23 +224,42 @@ BENCHMARK(BM_SampleRunFixed)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // the adaptive run with the profile-based wheel/rail law (wheel_rail.law = profile, the shipped
 // AAR-1B new wheel on 132RE rail; docs/contact.md), its one run building the contact table, beside
-// BM_SampleRunDefault (the approximate law, the same settings); timed at the adaptive step
-// only (it also runs at the fixed step since the law's continuity fix, docs/contact.md).
+// BM_SampleRunDefault (the approximate law, the same settings); on the reduced model
+// (reduced-newton's adaptive step, the default before `auto`), so that these two keep the
+// meaning their earlier numbers in docs have.
 simcar::Scenario sample_profile_law_adaptive() {
   simcar::Scenario s = sample();  // the default adaptive step
   s.wheel_rail_law.law = simcar::WheelRailLaw::profile;
+  s.integrator = integrate::Integrator::reduced_newton;
   return s;
 }
 void BM_SampleRunAdaptiveProfileLaw(benchmark::State& state) { whole_run(state, sample_profile_law_adaptive()); }
 BENCHMARK(BM_SampleRunAdaptiveProfileLaw)->Unit(benchmark::kMillisecond)->Iterations(1);
 // the same run with its contact table already built: a study's or a limit search's later runs,
 // which share the table (contact::shared_contact_table); one untimed run builds it first
-void BM_SampleRunAdaptiveProfileLawTableBuilt(benchmark::State& state) {
-  const simcar::Scenario s = sample_profile_law_adaptive();
+void table_built_run(benchmark::State& state, const simcar::Scenario& s) {
   (void)simcar::run_scenario(s, {});
   whole_run(state, s);
 }
+void BM_SampleRunAdaptiveProfileLawTableBuilt(benchmark::State& state) {
+  table_built_run(state, sample_profile_law_adaptive());
+}
 BENCHMARK(BM_SampleRunAdaptiveProfileLawTableBuilt)->Unit(benchmark::kMillisecond)->Iterations(1);
+// the profile law at the scenario's default, integrator auto: the full model (full-implicit,
+// simulate.hpp), table built; beside BM_SampleRunFullImplicit, the approximate law on the same
+// integrator, for the cost of the law alone
+void BM_SampleRunProfileLawAutoTableBuilt(benchmark::State& state) {
+  simcar::Scenario s = sample();
+  s.wheel_rail_law.law = simcar::WheelRailLaw::profile;
+  table_built_run(state, s);
+}
+BENCHMARK(BM_SampleRunProfileLawAutoTableBuilt)->Unit(benchmark::kMillisecond)->Iterations(1);
+void BM_SampleRunFullImplicit(benchmark::State& state) {
+  simcar::Scenario s = sample();
+  s.integrator = integrate::Integrator::full_implicit;
+  whole_run(state, s);
+}
+BENCHMARK(BM_SampleRunFullImplicit)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_SampleRunMatched(benchmark::State& state, const char* integrator) {
   whole_run(state, at_matched(sample(), integrator));

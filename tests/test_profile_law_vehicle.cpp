@@ -1,7 +1,8 @@
 // Tests of the profile-based wheel/rail law in the vehicle (wheel_rail.law = "profile";
 // model::wheelset_forces, run/run.hpp Prepared): the choice and its default, the centred car on
 // tangent track, the mirror, steady curving against the approximate law and the equilibrium of
-// the net axle forces, the model Jacobian, a run end to end, and bad profile files.
+// the net axle forces, the model Jacobian, a run end to end, the integrator `auto` picks for
+// each law, and bad profile files.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,11 +12,14 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "simcar/core/error.hpp"
 #include "simcar/integrate/steady.hpp"
 #include "simcar/model/vehicle.hpp"
 #include "simcar/run/run.hpp"
 #include "simcar/run/study.hpp"
+#include "simcar/run/summary.hpp"
 
 #include "jacobian_check.hpp"
 
@@ -202,6 +206,73 @@ TEST_CASE("profile law in the vehicle: the sample runs end to end", "[profile_la
   // the lead outer wheel flanges in the 5 deg curve at mu 0.5
   CHECK(r.peak_axle1_left_force_lbf > 5000.0);
   for (const auto& m : r.measures) CHECK(std::isfinite(m.peak));
+}
+
+TEST_CASE("integrator auto: reduced-newton under the approximate law, full-implicit under the profile law",
+          "[profile_law]") {
+  using integrate::Integrator;
+  CHECK(load_scenario("", {}).integrator == Integrator::automatic);  // the default
+  CHECK(integrator_of(load_scenario("", {})) == Integrator::reduced_newton);
+  CHECK(integrator_of(with_law({})) == Integrator::full_implicit);
+  CHECK(integrator_of(with_law({}, "approximate")) == Integrator::reduced_newton);
+  CHECK(integrator_of(with_law({"integrator=reduced-newton"})) == Integrator::reduced_newton);  // as given
+  CHECK(integrator_of(with_law({"integrator=full"})) == Integrator::full);
+  CHECK(integrate::resolve(Integrator::reduced_lagged, true) == Integrator::reduced_lagged);
+
+  // under the approximate law auto is reduced-newton, step for step
+  const std::vector<std::string> shortRun{"track.perturbed_rail_lengths=1", "track.lead_in_rail_lengths=1"};
+  Scenario given = load_scenario("", shortRun);
+  given.integrator = Integrator::reduced_newton;
+  const RunResult a = run_scenario(load_scenario("", shortRun), {});
+  const RunResult r = run_scenario(given, {});
+  CHECK(a.stats.steps == r.stats.steps);
+  CHECK(a.stats.evaluations == r.stats.evaluations);
+  CHECK(a.final_state == r.final_state);
+  CHECK(a.peak_axle1_left_force_lbf == r.peak_axle1_left_force_lbf);
+
+  // summary.json names the integrator that ran; the scenario as run keeps "auto"
+  RunSummary summary;
+  summary.scenario = with_law({});
+  const nlohmann::json j = nlohmann::json::parse(summary_json_text(summary));
+  CHECK(j.at("integrator") == "full-implicit");
+  CHECK(j.at("scenario").at("integrator") == "auto");
+
+  // a fixed step is not silently dropped: auto under the profile law takes only dt_s = 0
+  try {
+    (void)run_scenario(with_law({"dt_s=0.0005", "track.perturbed_rail_lengths=1"}), {});
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "dt_s");
+    CHECK_THAT(e.what(), Catch::Matchers::Contains("0.0005") && Catch::Matchers::Contains("reduced-newton") &&
+                             Catch::Matchers::Contains("auto"));
+  }
+}
+
+TEST_CASE("profile law under auto: a flange strike converges with the tolerance", "[profile_law]") {
+  // the 5 deg curve, 75 ft sinusoid at 2.0 in, 25 mph, mu 0.5 (between the two laws'
+  // sinusoid limits, docs/contact.md "Both laws compared"), four rail lengths: the lead outer
+  // wheel strikes its flange. With massless trucks (reduced-newton) the strike is a relaxation
+  // cycle that does not converge with the step; auto takes the full model, whose peak force
+  // converges (measured: 31,814, 31,772, 31,744 lb at 1e-3, 1e-4, 1e-5) with no fallback steps
+  const std::string scenario = std::string(SIMCAR_SOURCE_DIR) + "/examples/scenarios/report/sample.json";
+  const std::vector<std::string> strike{
+      "readings.body_roll_inertia=centerplate", "track.curve_deg=5",  "track.gauge_min_in=57.75",
+      "track.gauge_max_in=57.75",               "track.sine_wavelength_ft=75", "speed_mph=25",
+      "wheel_rail.mu=0.5",                      "track.balance_speed_mph=25",  "track.sine_double_amplitude_in=2.0",
+      "wheel_rail.law=profile",                 "track.perturbed_rail_lengths=4", "run_out_ft=0"};
+  auto peak = [&](const char* tolerance) {
+    std::vector<std::string> sets = strike;
+    sets.push_back(std::string("tolerance=") + tolerance);
+    const Scenario s = load_scenario(scenario, sets);
+    REQUIRE(integrator_of(s) == integrate::Integrator::full_implicit);
+    const RunResult r = run_scenario(s, {});
+    CHECK(r.stats.fallback_steps == 0);
+    CHECK_FALSE(r.stats.derailment.occurred);
+    return r.peak_axle1_left_force_lbf;
+  };
+  const double coarse = peak("1e-3"), fine = peak("1e-5");
+  CHECK(fine > 25000.0);  // a flange strike
+  CHECK(coarse == Approx(fine).epsilon(0.01));
 }
 
 TEST_CASE("profile law: a bad profile file is an InputError naming the field and the file", "[profile_law]") {

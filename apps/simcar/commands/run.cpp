@@ -51,10 +51,12 @@ int run(const CLI::App& app, const RunArgs& a) {
                  "make it smaller\n",
                  projected / 1e9);
   std::printf("simcar %s: %s\n  %s\n", version_string(), s.name.c_str(), s.description.c_str());
-  if (integrate::adaptive_step(s.integrator, s.dt_s))
-    std::printf("  integrator %s, adaptive step, tolerance %g\n", name_of(s.integrator), s.tolerance);
+  const integrate::Integrator method = integrator_of(s);
+  const char* chosen = s.integrator == integrate::Integrator::automatic ? " (auto)" : "";
+  if (integrate::adaptive_step(method, s.dt_s))
+    std::printf("  integrator %s%s, adaptive step, tolerance %g\n", name_of(method), chosen, s.tolerance);
   else
-    std::printf("  integrator %s, dt %g s\n", name_of(s.integrator), integrate::fixed_step(s.dt_s));
+    std::printf("  integrator %s%s, dt %g s\n", name_of(method), chosen, integrate::fixed_step(s.dt_s));
   if (s.track.superelevation_in)
     std::printf("  %g mph; superelevation %.2f in as given\n", s.speed_mph, *s.track.superelevation_in);
   else  // the balance speed is its own field: changing speed_mph alone leaves the cant as it was

@@ -815,20 +815,32 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
   require_in_range("tolerance", s.tolerance, 1e-8, 0.1, "");
   require_in_range("max_step", s.max_step, 1e-6, 1.0, "s");
   if (!(s.output_interval >= 0.0)) throw InputError("output_interval", "must be >= 0 s");
+  const Integrator method = resolve(s.method, m.profile_law.has_value());
+  // auto under the profile law is full-implicit, which has no fixed step: a dt asked for
+  // would be ignored without a word
+  if (s.method == Integrator::automatic && method == Integrator::full_implicit && s.dt != 0.0)
+    throw InputError("dt_s", "value " + detail::format_number(s.dt) +
+                                 " s is a fixed step, which integrator auto does not take with wheel_rail.law = "
+                                 "profile (it runs full-implicit, its step from tolerance): set dt_s to 0, or "
+                                 "integrator to reduced-newton for the reduced model's fixed step");
   Settings fixed = s;  // the step of reduced-lagged and the observation interval of full
+  fixed.method = method;
   fixed.dt = fixed_step(s.dt);
+  Settings given = s;
+  given.method = method;
   require_in_range("duration_s", duration, 0.0, 1e6, "s");
   if (course.track == nullptr) throw InputError("track", "the course has no track");
   Emitter emit{m, course, observe, {}};
   RunStats st;  // kept when a derailment ends the run early: its steps and evaluations so far
   try {
-    switch (s.method) {
+    switch (method) {
+      case Integrator::automatic: break;  // resolved above
       case Integrator::full: return run_full(m, course, fixed, duration, x0, emit, st);
       case Integrator::reduced_lagged: return run_reduced_lagged(m, course, fixed, duration, x0, emit, st);
       case Integrator::reduced_newton:
-        return adaptive_step(s.method, s.dt) ? run_adaptive(m, course, s, duration, x0, false, emit, st)
-                                             : run_reduced_newton(m, course, s, duration, x0, emit, st);
-      case Integrator::full_implicit: return run_adaptive(m, course, s, duration, x0, true, emit, st);
+        return adaptive_step(method, s.dt) ? run_adaptive(m, course, given, duration, x0, false, emit, st)
+                                           : run_reduced_newton(m, course, given, duration, x0, emit, st);
+      case Integrator::full_implicit: return run_adaptive(m, course, given, duration, x0, true, emit, st);
     }
   } catch (const Derailed& stop) {
     st.derailment = stop.what;

@@ -54,7 +54,7 @@ std::string summary_json_text(const RunSummary& s) {
   summary["simcar_version"] = s.simcar_version;
   summary["written_utc"] = s.written_utc;
   summary["scenario"] = json::parse(to_json_string(s.scenario));
-  summary["integrator"] = name_of(s.scenario.integrator);
+  summary["integrator"] = name_of(integrator_of(s.scenario));  // auto resolved
   summary["dt_s"] = s.scenario.dt_s;
   summary["simulated_time_s"] = s.stats.simulated_time;
   summary["wall_time_s"] = s.wall_time_s;

@@ -34,6 +34,12 @@
 ///    Adaptive: where Newton fails at steps down to 0.1 ms (a fold: the truck equations have
 ///    no solution near), 20 steps of the fixed 0.5 ms scheme step over it. Both count in
 ///    `fallback_steps`.
+///  - `auto` (the default): the integrator suited to the model's wheel/rail law, resolved by
+///    resolve(): reduced-newton for the report's approximate law (§3.3; the report's state
+///    reduction), full-implicit for the profile law. With the profile law's elastic
+///    tread/flange split a flange strike on massless trucks is a relaxation cycle of period
+///    about B_Y/K that does not converge with the step (docs/contact.md); the trucks'
+///    masses (full-implicit) make it a smooth strike at a fortieth of the cost.
 
 #include <array>
 #include <functional>
@@ -47,16 +53,25 @@
 
 namespace simcar::integrate {
 
-enum class Integrator { full, reduced_lagged, reduced_newton, full_implicit };
+enum class Integrator { automatic, full, reduced_lagged, reduced_newton, full_implicit };
 /// The names a scenario uses (core/choices.hpp).
-constexpr std::array<Choice<Integrator>, 4> choices(Integrator) {
-  return {{{Integrator::full, "full"},
+constexpr std::array<Choice<Integrator>, 5> choices(Integrator) {
+  return {{{Integrator::automatic, "auto"},
+           {Integrator::full, "full"},
            {Integrator::reduced_lagged, "reduced-lagged"},
            {Integrator::reduced_newton, "reduced-newton"},
            {Integrator::full_implicit, "full-implicit"}}};
 }
 
-/// "full", "reduced-lagged", "reduced-newton", "full-implicit".
+/// The integrator that `method` stands for with a model under the profile law (`profile_law`)
+/// or the approximate law: `method` itself, or for `auto` full-implicit (profile law) or
+/// reduced-newton (approximate law). See the file's comment.
+constexpr Integrator resolve(Integrator method, bool profile_law) {
+  if (method != Integrator::automatic) return method;
+  return profile_law ? Integrator::full_implicit : Integrator::reduced_newton;
+}
+
+/// "auto", "full", "reduced-lagged", "reduced-newton", "full-implicit".
 std::string to_string(Integrator i);
 /// Throws InputError (field `integrator`) for any other name.
 Integrator integrator_from_string(const std::string& name);
@@ -91,8 +106,8 @@ struct NewtonOptions {
 inline constexpr double kJointStepFraction = 0.25;
 /// The step `reduced-lagged` and the observation interval of `full` take when Settings::dt = 0.
 inline constexpr double kDefaultFixedStep = 0.0005;
-/// Whether `method` with step `dt` takes the error-controlled TR-BDF2 step: full-implicit
-/// always, reduced-newton with dt = 0 (the scenarios' default).
+/// Whether `method` (resolved, see resolve()) with step `dt` takes the error-controlled TR-BDF2
+/// step: full-implicit always, reduced-newton with dt = 0 (the scenarios' default).
 constexpr bool adaptive_step(Integrator method, double dt) {
   return method == Integrator::full_implicit || (method == Integrator::reduced_newton && dt == 0.0);
 }
@@ -101,7 +116,8 @@ constexpr bool adaptive_step(Integrator method, double dt) {
 constexpr double fixed_step(double dt) { return dt > 0.0 ? dt : kDefaultFixedStep; }
 
 struct Settings {
-  Integrator method = Integrator::reduced_newton;
+  /// `auto` is resolved by simulate() from the model's law (resolve()).
+  Integrator method = Integrator::automatic;
   /// s: > 0: the fixed step of the reduced integrators and the observation interval of `full`.
   /// 0: `reduced-newton` chooses its step from its error estimate and `tolerance` (TR-BDF2,
   /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep. Unused by

@@ -114,7 +114,7 @@ struct Scenario {
   WheelRailLawScenario wheel_rail_law;  ///< wheel_rail.law, the profile files, the rail cant
   TrackScenario track;
   Readings readings;
-  integrate::Integrator integrator = integrate::Integrator::reduced_newton;
+  integrate::Integrator integrator = integrate::Integrator::automatic;
   /// 0 (the default): reduced-newton's adaptive step from `tolerance` (TR-BDF2,
   /// integrate/simulate.hpp); > 0: the reduced integrators' fixed step, s, and the observation
   /// interval of `full` (with 0, reduced-lagged and full use integrate::kDefaultFixedStep)
@@ -207,9 +207,9 @@ void visit_top_fields(Scenario& s, V&& v) {
   v.text(FieldDoc{"name", "", "a label, copied to the summary"}, s.name);
   v.text(FieldDoc{"description", "", "what the run is, copied to the summary"}, s.description);
   v.number(FieldDoc{"speed_mph", "mph", "running speed"}, s.speed_mph, 0.1, 150.0);
-  v.choice(FieldDoc{"integrator", "", "reduced-newton (state reduction, Newton on the truck equations), reduced-lagged (SIMCAR's App. B.4.2 scheme), full (all 32 states, Dormand-Prince) or full-implicit (all 32 states, TR-BDF2 from tolerance)"},
+  v.choice(FieldDoc{"integrator", "", "auto (reduced-newton with the approximate law, full-implicit with the profile law), reduced-newton (state reduction, Newton on the truck equations), reduced-lagged (SIMCAR's App. B.4.2 scheme), full (all 32 states, Dormand-Prince) or full-implicit (all 32 states, TR-BDF2 from tolerance)"},
            s.integrator);
-  v.number(FieldDoc{"dt_s", "s", "0 (default): reduced-newton's adaptive step (TR-BDF2) from tolerance; else the fixed step of the reduced integrators (at least 1e-6 s) and the output interval of full (0: 0.0005 s for reduced-lagged and full); unused by full-implicit"},
+  v.number(FieldDoc{"dt_s", "s", "0 (default): reduced-newton's adaptive step (TR-BDF2) from tolerance; else the fixed step of the reduced integrators (at least 1e-6 s) and the output interval of full (0: 0.0005 s for reduced-lagged and full); unused by full-implicit; auto with the profile law takes only 0"},
            s.dt_s, 0.0, 0.1);
   v.number(FieldDoc{"tolerance", "", "reduced-newton with dt_s = 0, and full-implicit: the local error tolerance, relative to each state's running peak"},
            s.tolerance, 1e-8, 0.1);
@@ -242,6 +242,11 @@ Scenario scenario_from_run_json(const std::string& json_text, const std::string&
 
 /// What a scenario becomes: the wheel/rail parameters (profile + overrides) and the track.
 WheelRailParams resolved_wheel_rail(const Scenario& s);
+/// The integrator the scenario runs: its `integrator`, with `auto` resolved by its law
+/// (integrate::resolve).
+inline integrate::Integrator integrator_of(const Scenario& s) {
+  return integrate::resolve(s.integrator, s.wheel_rail_law.law == WheelRailLaw::profile);
+}
 track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp);
 
 }  // namespace simcar
