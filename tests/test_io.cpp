@@ -181,6 +181,39 @@ TEST_CASE("study files: grids expand, bad entries are named", "[io]") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("study --set: every run, limit search and sweep, over the file's own settings", "[io]") {
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_study_set";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "s.json") << R"({"set": {"wheel_rail.mu": 0.375},
+    "runs": [{"id": "a", "set": {"speed_mph": 14, "wheel_rail.mu": 0.4}}, {"id": "b"}],
+    "limits": [{"id": "l", "vary": "track.gauge_max_in", "from": 56.5, "to": 58, "measure": "wheel_lift"}],
+    "sweeps": [{"id": "w", "set": {"track.perturbed_rail_lengths": 3}, "vary": "speed_mph", "from": 10, "to": 12, "step": 1}]})";
+  const std::string dir_text = dir.string();
+  const simcar::Study plain = simcar::load_study((dir / "s.json").string());
+  const simcar::Study st = simcar::with_sets(plain, {{"wheel_rail.mu", "0.25"}, {"wheel_rail.law", "\"profile\""}});
+  REQUIRE(st.runs.size() == 2);
+  for (const auto& r : st.runs) {
+    const simcar::Scenario sc = simcar::study_scenario(dir_text, r.scenario_path, r.set);
+    CHECK(sc.wheel_rail.friction == 0.25);  // over the study's and the run's own
+    CHECK(sc.wheel_rail_law.law == simcar::WheelRailLaw::profile);
+  }
+  CHECK(simcar::study_scenario(dir_text, st.runs[0].scenario_path, st.runs[0].set).speed_mph == 14.0);  // kept
+  REQUIRE(st.limits.size() == 1);
+  CHECK(simcar::study_scenario(dir_text, "", st.limits[0].set).wheel_rail.friction == 0.25);
+  REQUIRE(st.sweeps.size() == 1);
+  const simcar::Scenario w = simcar::study_scenario(dir_text, "", st.sweeps[0].set);
+  CHECK(w.wheel_rail.friction == 0.25);
+  CHECK(w.track.perturbed_rail_lengths == 3);
+  CHECK(st.description.find("wheel_rail.law = \"profile\"") != std::string::npos);
+  // the assignments are inputs: the study's hash changes with them
+  CHECK(simcar::study_hash(st, dir_text) != simcar::study_hash(plain, dir_text));
+  CHECK(simcar::study_hash(simcar::with_sets(plain, {}), dir_text) == simcar::study_hash(plain, dir_text));
+  // a path no scenario has is an error before any run
+  CHECK_THROWS_WITH(simcar::with_sets(plain, {{"wheel_rail.muu", "0.3"}}), Catch::Contains("wheel_rail.muu"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a limit search brackets the critical value by bisection", "[io]") {
   simcar::LimitSearch s;
   s.vary = "track.gauge_max_in";

@@ -14,6 +14,7 @@ namespace {
 
 struct StudyArgs {
   std::string path, out, jobs, shard, precision;
+  std::vector<std::string> sets;
   bool resume = false, merge = false;
 };
 
@@ -37,7 +38,9 @@ int study(const StudyArgs& a) {
   if (a.out.empty()) throw InputError("--out", "simcar study needs --out DIR");
   if (so.merge && (so.shards > 0 || so.resume)) throw InputError("--merge", "takes neither --shard nor --resume");
   const std::string& out = a.out;
-  const Study st = load_study(a.path);
+  std::vector<std::pair<std::string, std::string>> sets;
+  for (const auto& kv : a.sets) sets.push_back(parse_set(kv));
+  const Study st = with_sets(load_study(a.path), sets);
   const auto start = std::chrono::steady_clock::now();
   std::printf("simcar %s: study %s: %zu runs, %zu limit searches\n", version_string(), st.name.c_str(), st.runs.size(),
               st.limits.size());
@@ -120,6 +123,9 @@ Action add_study(CLI::App& parent) {
   add_value(*app, "--precision", a->precision, "N",
             "significant digits of each number in the runs' timeseries.csv, 1-17 (default 6; a part, its merge "
             "and a resume must give the same)");
+  add_value(*app, "--set", a->sets, "PATH=VALUE",
+            "set a scenario field in every run, limit search and sweep, over the file's own settings (repeatable; "
+            "a part, its merge and a resume must give the same)");
   return [a] { return study(*a); };
 }
 

@@ -119,6 +119,24 @@ Scenario study_scenario(const std::string& study_dir, const std::string& path,
   return load_scenario(resolved, assignments);
 }
 
+Study with_sets(Study study, const std::vector<std::pair<std::string, std::string>>& set) {
+  if (set.empty()) return study;
+  const auto add = [&](std::vector<std::pair<std::string, std::string>>& own) {
+    own.insert(own.end(), set.begin(), set.end());
+  };
+  for (StudyRun& r : study.runs) add(r.set);
+  for (LimitSearch& l : study.limits) add(l.set);
+  for (Sweep& w : study.sweeps) add(w.set);
+  // a misspelt path or a value out of range is an error before the first run, not a study of
+  // failed runs (checked on the default scenario: an item whose own scenario refuses the value
+  // is that item's failure)
+  (void)study_scenario(".", "", set);
+  std::string note;
+  for (const auto& [k, v] : set) note += (note.empty() ? "" : ", ") + k + " = " + v;
+  study.description += (study.description.empty() ? "" : " ") + std::string("(every item with ") + note + ")";
+  return study;
+}
+
 Study load_study(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, not a study file");

@@ -91,6 +91,14 @@ struct Study {
 /// Reads a study file; throws InputError naming the file, the path and the problem.
 Study load_study(const std::string& path);
 
+/// The same study with `set` (dotted path, JSON value text) applied to every run, limit search
+/// and sweep after its own assignments, so they win over the file's (`simcar study --set`, e.g.
+/// the whole report study under wheel_rail.law = profile). A limit search's or sweep's varied
+/// field is still set at each probe. The assignments are checked on the default scenario
+/// (InputError naming the path); they enter each item's inputs, hence its `--resume` hash. The
+/// description records them.
+Study with_sets(Study study, const std::vector<std::pair<std::string, std::string>>& set);
+
 /// The scenario of a study item as `simcar study` runs it: `path` resolved against the study
 /// file's folder (empty: the built-in default scenario), then its `set` assignments applied.
 /// Throws InputError as load_scenario does.
