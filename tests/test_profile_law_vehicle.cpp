@@ -238,6 +238,9 @@ TEST_CASE("integrator auto: reduced-newton under the approximate law, full-impli
   CHECK(j.at("scenario").at("integrator") == "auto");
 
   // a fixed step is not silently dropped: auto under the profile law takes only dt_s = 0
+  CHECK_THROWS_AS(integrator_of(with_law({"dt_s=0.0005"})), InputError);
+  CHECK(integrator_of(with_law({"dt_s=0.0005", "integrator=reduced-newton"})) == Integrator::reduced_newton);
+  CHECK(integrator_of(load_scenario("", {"dt_s=0.0005"})) == Integrator::reduced_newton);
   try {
     (void)run_scenario(with_law({"dt_s=0.0005", "track.perturbed_rail_lengths=1"}), {});
     FAIL("no error");

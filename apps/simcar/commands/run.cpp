@@ -40,6 +40,7 @@ int run(const CLI::App& app, const RunArgs& a) {
   RunOptions opt;
   if (!a.precision.empty()) opt.precision = parse_precision(a.precision);
   const Scenario s = load_scenario(a.path, sets);
+  const integrate::Integrator method = integrator_of(s);  // auto resolved (or refused) before anything is printed
   opt.out_dir = a.out;
   opt.format = a.format == "hdf5" ? OutputFormat::hdf5 : OutputFormat::csv;
   if (!a.interval.empty()) read_interval(a.interval, opt);
@@ -51,7 +52,6 @@ int run(const CLI::App& app, const RunArgs& a) {
                  "make it smaller\n",
                  projected / 1e9);
   std::printf("simcar %s: %s\n  %s\n", version_string(), s.name.c_str(), s.description.c_str());
-  const integrate::Integrator method = integrator_of(s);
   const char* chosen = s.integrator == integrate::Integrator::automatic ? " (auto)" : "";
   if (integrate::adaptive_step(method, s.dt_s))
     std::printf("  integrator %s%s, adaptive step, tolerance %g\n", name_of(method), chosen, s.tolerance);

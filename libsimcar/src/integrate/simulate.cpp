@@ -29,6 +29,17 @@ std::string to_string(Integrator i) { return name_of(i); }
 
 Integrator integrator_from_string(const std::string& name) { return parse_choice<Integrator>("integrator", name); }
 
+Integrator resolve(Integrator method, bool profile_law, double dt) {
+  if (method != Integrator::automatic) return method;
+  if (!profile_law) return Integrator::reduced_newton;
+  if (dt != 0.0)
+    throw InputError("dt_s", "value " + detail::format_number(dt) +
+                                 " s is a fixed step, which integrator auto does not take with wheel_rail.law = "
+                                 "profile (it runs full-implicit, its step from tolerance): set dt_s to 0, or "
+                                 "integrator to reduced-newton for the reduced model's fixed step");
+  return Integrator::full_implicit;
+}
+
 namespace {
 
 // fails the run, naming where
@@ -815,14 +826,7 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
   require_in_range("tolerance", s.tolerance, 1e-8, 0.1, "");
   require_in_range("max_step", s.max_step, 1e-6, 1.0, "s");
   if (!(s.output_interval >= 0.0)) throw InputError("output_interval", "must be >= 0 s");
-  const Integrator method = resolve(s.method, m.profile_law.has_value());
-  // auto under the profile law is full-implicit, which has no fixed step: a dt asked for
-  // would be ignored without a word
-  if (s.method == Integrator::automatic && method == Integrator::full_implicit && s.dt != 0.0)
-    throw InputError("dt_s", "value " + detail::format_number(s.dt) +
-                                 " s is a fixed step, which integrator auto does not take with wheel_rail.law = "
-                                 "profile (it runs full-implicit, its step from tolerance): set dt_s to 0, or "
-                                 "integrator to reduced-newton for the reduced model's fixed step");
+  const Integrator method = resolve(s.method, m.profile_law.has_value(), s.dt);
   Settings fixed = s;  // the step of reduced-lagged and the observation interval of full
   fixed.method = method;
   fixed.dt = fixed_step(s.dt);

@@ -65,11 +65,10 @@ constexpr std::array<Choice<Integrator>, 5> choices(Integrator) {
 
 /// The integrator that `method` stands for with a model under the profile law (`profile_law`)
 /// or the approximate law: `method` itself, or for `auto` full-implicit (profile law) or
-/// reduced-newton (approximate law). See the file's comment.
-constexpr Integrator resolve(Integrator method, bool profile_law) {
-  if (method != Integrator::automatic) return method;
-  return profile_law ? Integrator::full_implicit : Integrator::reduced_newton;
-}
+/// reduced-newton (approximate law). See the file's comment. `auto` under the profile law with
+/// a fixed step `dt` > 0 is an InputError naming dt_s (full-implicit has no fixed step, and a
+/// step asked for is not dropped without a word).
+Integrator resolve(Integrator method, bool profile_law, double dt = 0.0);
 
 /// "auto", "full", "reduced-lagged", "reduced-newton", "full-implicit".
 std::string to_string(Integrator i);

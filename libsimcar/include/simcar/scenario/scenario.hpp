@@ -243,9 +243,9 @@ Scenario scenario_from_run_json(const std::string& json_text, const std::string&
 /// What a scenario becomes: the wheel/rail parameters (profile + overrides) and the track.
 WheelRailParams resolved_wheel_rail(const Scenario& s);
 /// The integrator the scenario runs: its `integrator`, with `auto` resolved by its law
-/// (integrate::resolve).
+/// (integrate::resolve, which refuses auto with the profile law and a fixed dt_s).
 inline integrate::Integrator integrator_of(const Scenario& s) {
-  return integrate::resolve(s.integrator, s.wheel_rail_law.law == WheelRailLaw::profile);
+  return integrate::resolve(s.integrator, s.wheel_rail_law.law == WheelRailLaw::profile, s.dt_s);
 }
 track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp);
 
