@@ -196,7 +196,8 @@ if(TARGET simcar_cli)
   add_test(NAME app.contact_table
     COMMAND simcar_cli contact-table --wheel ${PROJECT_SOURCE_DIR}/examples/profiles/wheel-aar1b-new.csv
             --rail ${PROJECT_SOURCE_DIR}/examples/profiles/rail-136re.csv --cant 1:40 --out ${CMAKE_CURRENT_BINARY_DIR}/contact-table)
-  # the sample with the profile-based wheel/rail law (wheel_rail.law, docs/contact.md), adaptive step
+  # the sample with the profile-based wheel/rail law (wheel_rail.law, docs/contact.md), at the
+  # default integrator (auto: full-implicit under this law)
   add_test(NAME app.run_profile_law
     COMMAND simcar_cli run --set wheel_rail.law=profile --set dt_s=0 --set track.perturbed_rail_lengths=2
             --out ${CMAKE_CURRENT_BINARY_DIR}/run_profile_law)

@@ -187,12 +187,13 @@ TEST_CASE("study --set: every run, limit search and sweep, over the file's own s
   fs::create_directories(dir);
   std::ofstream(dir / "s.json") << R"({"set": {"wheel_rail.mu": 0.375},
     "runs": [{"id": "a", "set": {"speed_mph": 14, "wheel_rail.mu": 0.4}}, {"id": "b"}],
+    "grids": [{"id": "g", "vary": {"track.curve_deg": [3, 5]}}],
     "limits": [{"id": "l", "vary": "track.gauge_max_in", "from": 56.5, "to": 58, "measure": "wheel_lift"}],
     "sweeps": [{"id": "w", "set": {"track.perturbed_rail_lengths": 3}, "vary": "speed_mph", "from": 10, "to": 12, "step": 1}]})";
   const std::string dir_text = dir.string();
   const simcar::Study plain = simcar::load_study((dir / "s.json").string());
   const simcar::Study st = simcar::with_sets(plain, {{"wheel_rail.mu", "0.25"}, {"wheel_rail.law", "\"profile\""}});
-  REQUIRE(st.runs.size() == 2);
+  REQUIRE(st.runs.size() == 4);
   for (const auto& r : st.runs) {
     const simcar::Scenario sc = simcar::study_scenario(dir_text, r.scenario_path, r.set);
     CHECK(sc.wheel_rail.friction == 0.25);  // over the study's and the run's own
@@ -208,9 +209,16 @@ TEST_CASE("study --set: every run, limit search and sweep, over the file's own s
   CHECK(st.description.find("wheel_rail.law = \"profile\"") != std::string::npos);
   // the assignments are inputs: the study's hash changes with them
   CHECK(simcar::study_hash(st, dir_text) != simcar::study_hash(plain, dir_text));
-  CHECK(simcar::study_hash(simcar::with_sets(plain, {}), dir_text) == simcar::study_hash(plain, dir_text));
-  // a path no scenario has is an error before any run
+  // a path no scenario has, or auto with a fixed step under the profile law, is an error before any run
   CHECK_THROWS_WITH(simcar::with_sets(plain, {{"wheel_rail.muu", "0.3"}}), Catch::Contains("wheel_rail.muu"));
+  CHECK_THROWS_WITH(simcar::with_sets(plain, {{"wheel_rail.law", "\"profile\""}, {"dt_s", "0.0005"}}),
+                    Catch::Contains("dt_s") && Catch::Contains("auto"));
+  // a field an item varies cannot be set for every item
+  CHECK_THROWS_WITH(simcar::with_sets(plain, {{"track.curve_deg", "4"}}),
+                    Catch::Contains("--set track.curve_deg") && Catch::Contains("grid run 'g_3'"));
+  CHECK_THROWS_WITH(simcar::with_sets(plain, {{"track.gauge_max_in", "57"}}), Catch::Contains("limit search 'l'"));
+  CHECK_THROWS_WITH(simcar::with_sets(plain, {{"speed_mph", "15"}}), Catch::Contains("sweep 'w'"));
+  CHECK_THROWS_WITH(simcar::with_sets(plain, {{"run_out_ft", "0"}}), Catch::Contains("sweep 'w'"));
   fs::remove_all(dir);
 }
 

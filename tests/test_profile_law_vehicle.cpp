@@ -196,16 +196,21 @@ TEST_CASE("profile law in the vehicle: model::jacobian agrees with differences o
 }
 
 TEST_CASE("profile law in the vehicle: the sample runs end to end", "[profile_law]") {
-  // the adaptive step (dt_s = 0), the cheaper one here (the sample's fixed 0.5 ms step runs too
-  // since the law is continuous through the flange band, but costs 9 s CPU for these two rail
-  // lengths; docs/contact.md)
-  const Scenario s = with_law({"track.perturbed_rail_lengths=2", "dt_s=0"});
-  const RunResult r = run_scenario(s, {});
-  CHECK(r.final_state.allFinite());
-  CHECK(r.stats.simulated_time > 0.0);
-  // the lead outer wheel flanges in the 5 deg curve at mu 0.5
-  CHECK(r.peak_axle1_left_force_lbf > 5000.0);
-  for (const auto& m : r.measures) CHECK(std::isfinite(m.peak));
+  // on both models: the default (auto: full-implicit) and the report's reduced model at its
+  // adaptive step, the cheaper one there (its fixed 0.5 ms step runs too since the law is
+  // continuous through the flange band, but costs 9 s CPU for these two rail lengths;
+  // docs/contact.md)
+  for (const char* integrator : {"auto", "reduced-newton"}) {
+    INFO(integrator);
+    const Scenario s =
+        with_law({"track.perturbed_rail_lengths=2", "dt_s=0", std::string("integrator=") + integrator});
+    const RunResult r = run_scenario(s, {});
+    CHECK(r.final_state.allFinite());
+    CHECK(r.stats.simulated_time > 0.0);
+    // the lead outer wheel flanges in the 5 deg curve at mu 0.5
+    CHECK(r.peak_axle1_left_force_lbf > 5000.0);
+    for (const auto& m : r.measures) CHECK(std::isfinite(m.peak));
+  }
 }
 
 TEST_CASE("integrator auto: reduced-newton under the approximate law, full-implicit under the profile law",

@@ -114,7 +114,7 @@ Action add_run(CLI::App& parent) {
   add_value(*app, "--out", a->out, "DIR", "the output folder (default: out)");
   a->integrator_opt = add_value(*app, "--integrator", a->integrator, "NAME",
                                 "one of " + choice_list<integrate::Integrator>() + " (= --set integrator=NAME)");
-  a->dt_opt = add_value(*app, "--dt", a->dt, "S", "a fixed time step, s (= --set dt_s=S); 0, the default: reduced-newton's adaptive step from the tolerance");
+  a->dt_opt = add_value(*app, "--dt", a->dt, "S", "a fixed time step, s (= --set dt_s=S); 0, the default: the adaptive step from the tolerance (under the profile law a fixed step needs --integrator reduced-newton)");
   a->set_opt = add_sets(*app, a->sets);
   add_value(*app, "--output-interval", a->interval, "0.01s|1ft",
             "the rows of timeseries.csv: every so many seconds (s) or feet (ft)");

@@ -838,7 +838,7 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
   RunStats st;  // kept when a derailment ends the run early: its steps and evaluations so far
   try {
     switch (method) {
-      case Integrator::automatic: break;  // resolved above
+      case Integrator::automatic: throw std::logic_error("simulate: integrator auto was not resolved");
       case Integrator::full: return run_full(m, course, fixed, duration, x0, emit, st);
       case Integrator::reduced_lagged: return run_reduced_lagged(m, course, fixed, duration, x0, emit, st);
       case Integrator::reduced_newton:

@@ -188,6 +188,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const RecorderOptions recording{options.output_interval_s, options.output_interval_ft, options.channels,
                                   options.precision};
   check_recorder_options(recording);  // before anything is built or written
+  (void)integrator_of(s);             // auto resolved (or refused) before the contact table is built
   RunResult result;
   result.scenario = s;
   const Prepared prepared(s);

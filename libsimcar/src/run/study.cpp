@@ -121,16 +121,32 @@ Scenario study_scenario(const std::string& study_dir, const std::string& path,
 
 Study with_sets(Study study, const std::vector<std::pair<std::string, std::string>>& set) {
   if (set.empty()) return study;
+  // a varied field set for every item would make the grid's runs one run under many names,
+  // or be overridden at each probe without a word
+  const auto refuse = [&](const std::vector<std::string>& varied, const std::string& kind, const std::string& id) {
+    for (const auto& a : set)
+      if (std::find(varied.begin(), varied.end(), a.first) != varied.end())
+        throw InputError("--set " + a.first, kind + " '" + id + "' varies it; a study's --set cannot set a varied field");
+  };
   const auto add = [&](std::vector<std::pair<std::string, std::string>>& own) {
     own.insert(own.end(), set.begin(), set.end());
   };
-  for (StudyRun& r : study.runs) add(r.set);
-  for (LimitSearch& l : study.limits) add(l.set);
-  for (Sweep& w : study.sweeps) add(w.set);
-  // a misspelt path or a value out of range is an error before the first run, not a study of
-  // failed runs (checked on the default scenario: an item whose own scenario refuses the value
-  // is that item's failure)
-  (void)study_scenario(".", "", set);
+  for (StudyRun& r : study.runs) {
+    refuse(r.varied, "the grid run", r.id);
+    add(r.set);
+  }
+  for (LimitSearch& l : study.limits) {
+    refuse({l.vary}, "the limit search", l.id);
+    add(l.set);
+  }
+  for (Sweep& w : study.sweeps) {
+    refuse({w.vary, "run_out_ft"}, "the sweep", w.id);
+    add(w.set);
+  }
+  // a misspelt path, a value out of range or auto with a fixed step under the profile law is
+  // an error before the first run, not a study of failed runs (checked on the default
+  // scenario: an item whose own scenario refuses the value is that item's failure)
+  (void)integrator_of(study_scenario(".", "", set));
   std::string note;
   for (const auto& [k, v] : set) note += (note.empty() ? "" : ", ") + k + " = " + v;
   study.description += (study.description.empty() ? "" : " ") + std::string("(every item with ") + note + ")";
@@ -219,6 +235,7 @@ Study load_study(const std::string& path) {
           rest /= axes[k].second.size();
         }
         for (std::size_t k = 0; k < axes.size(); ++k) {
+          r.varied.push_back(axes[k].first);
           r.set.emplace_back(axes[k].first, axes[k].second[index[k]]);
           r.id += "_" + format_value(axes[k].second[index[k]]);
         }

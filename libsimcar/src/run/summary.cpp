@@ -54,7 +54,8 @@ std::string summary_json_text(const RunSummary& s) {
   summary["simcar_version"] = s.simcar_version;
   summary["written_utc"] = s.written_utc;
   summary["scenario"] = json::parse(to_json_string(s.scenario));
-  summary["integrator"] = name_of(integrator_of(s.scenario));  // auto resolved
+  // auto resolved (integrator_of refuses only a scenario that could not have run)
+  summary["integrator"] = name_of(integrator_of(s.scenario));
   summary["dt_s"] = s.scenario.dt_s;
   summary["simulated_time_s"] = s.stats.simulated_time;
   summary["wall_time_s"] = s.wall_time_s;

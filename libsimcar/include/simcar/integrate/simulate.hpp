@@ -115,8 +115,9 @@ constexpr bool adaptive_step(Integrator method, double dt) {
 constexpr double fixed_step(double dt) { return dt > 0.0 ? dt : kDefaultFixedStep; }
 
 struct Settings {
-  /// `auto` is resolved by simulate() from the model's law (resolve()).
-  Integrator method = Integrator::automatic;
+  /// `auto` (the scenarios' default, Scenario::integrator) is resolved by simulate() from the
+  /// model's law (resolve()); a Settings made in code keeps reduced-newton.
+  Integrator method = Integrator::reduced_newton;
   /// s: > 0: the fixed step of the reduced integrators and the observation interval of `full`.
   /// 0: `reduced-newton` chooses its step from its error estimate and `tolerance` (TR-BDF2,
   /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep. Unused by

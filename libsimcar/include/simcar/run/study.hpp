@@ -28,6 +28,7 @@ struct StudyRun {
   std::string id;
   std::string scenario_path;
   std::vector<std::pair<std::string, std::string>> set;  ///< dotted path, JSON value text
+  std::vector<std::string> varied;  ///< a grid's run: the grid's axes (dotted paths), which with_sets may not set
 };
 
 /// A search for the value of `vary` at which `measure` first crosses its threshold.
@@ -93,10 +94,11 @@ Study load_study(const std::string& path);
 
 /// The same study with `set` (dotted path, JSON value text) applied to every run, limit search
 /// and sweep after its own assignments, so they win over the file's (`simcar study --set`, e.g.
-/// the whole report study under wheel_rail.law = profile). A limit search's or sweep's varied
-/// field is still set at each probe. The assignments are checked on the default scenario
-/// (InputError naming the path); they enter each item's inputs, hence its `--resume` hash. The
-/// description records them.
+/// the whole report study under wheel_rail.law = profile). A field an item varies (a grid's
+/// axis, a limit search's or sweep's `vary`, a sweep's run_out_ft) cannot be set so: an
+/// InputError naming the path and the item. The assignments are checked on the default
+/// scenario (InputError naming the path, and integrator_of's check); they enter each item's
+/// inputs, hence its `--resume` hash. The description records them.
 Study with_sets(Study study, const std::vector<std::pair<std::string, std::string>>& set);
 
 /// The scenario of a study item as `simcar study` runs it: `path` resolved against the study
