@@ -33,8 +33,7 @@ std::string contact_page_html(const contact::ContactTable& t, const std::string&
   }
   const contact::ContactSetup& s = t.setup();
   nlohmann::json data = {{"rows", rows}, {"flange_contact_y", t.flange_contact_y()}};
-  std::string payload = data.dump();
-  for (std::size_t p = 0; (p = payload.find("</", p)) != std::string::npos; p += 3) payload.replace(p, 2, "<\\/");
+  const std::string payload = script_safe(data.dump());
   std::ostringstream h;
   h.precision(4);
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>simcar contact table: "

@@ -71,9 +71,7 @@ std::string envelope_page_html(const std::string& envelope_json) {
     }
     if (!first) tables << "</table>";
   }
-  std::string payload = e.dump();
-  // keep the embedded JSON from closing its script element
-  for (std::size_t p = 0; (p = payload.find("</", p)) != std::string::npos; p += 3) payload.replace(p, 2, "<\\/");
+  const std::string payload = script_safe(e.dump());
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>simcar envelope: "
        << esc(sc.value("name", "")) << "</title><style>"

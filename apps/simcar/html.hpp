@@ -1,5 +1,5 @@
 #pragma once
-// What the command's HTML pages (report.cpp, envelope_page.cpp) share: the escape, the plots'
+// What the command's HTML pages (report.cpp, envelope_page.cpp, contact_page.cpp) share: the escapes, the plots'
 // style and the scripts (Chart.js, plot.js and the page's own, embedded by the build:
 // apps/simcar/embed_scripts.cmake).
 #include <string>
@@ -22,6 +22,13 @@ inline std::string html_escape(const std::string& s) {
       o += c;
   }
   return o;
+}
+
+/// JSON text made safe inside a <script> element: every "</" written "<\/" (the same JSON),
+/// so that no string in it can close the element.
+inline std::string script_safe(std::string json) {
+  for (std::size_t p = 0; (p = json.find("</", p)) != std::string::npos; p += 3) json.replace(p, 2, "<\\/");
+  return json;
 }
 
 /// The CSS of the plots that plot.js draws (full width, the title and tool bar above the data).

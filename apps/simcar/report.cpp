@@ -334,11 +334,9 @@ void write_report(const std::string& out_dir, const std::string& expected_path, 
           << "</td><td>" << esc(r.before) << "</td><td>" << esc(r.before_verdict) << "</td></tr>";
   }
   table << "</table>";
-  std::string payload = data.dump();
+  const std::string payload = script_safe(data.dump());
   traces += '}';
-  // keep the embedded JSON from closing its script element
-  for (std::string* text : {&payload, &traces})
-    for (std::size_t p = 0; (p = text->find("</", p)) != std::string::npos; p += 3) text->replace(p, 2, "<\\/");
+  traces = script_safe(std::move(traces));
 
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>simcar: "

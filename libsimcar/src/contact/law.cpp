@@ -134,10 +134,11 @@ void split_load(const Slots& sl, double v, const double* tau, double s, double f
 double flange_force_rate(const Slots& sl, const double* tau, double s, double floor, double approach,
                          const double* gap_rate, const double* angle_rate) {
   const ContactPoint* p = sl.p;
-  double num = 0.0, den = 0.0, rho[2] = {0, 0}, xs[2] = {0, 0};
+  double num = 0.0, den = 0.0, rho[2] = {0, 0}, xs[2] = {0, 0}, sx[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
     const double x = approach - p[k].gap;
     if (!(x > 0.0)) continue;
+    sx[k] = std::sqrt(x);
     const double ca = sl.cos[k], sa = sl.sin[k];
     const double e_raw = ca + s * tau[k] * sa;
     const double e = std::max(e_raw, floor);
@@ -145,14 +146,14 @@ double flange_force_rate(const Slots& sl, const double* tau, double s, double fl
     const double r = ca / p[k].approach_coef;
     rho[k] = r * std::sqrt(r);
     xs[k] = x;
-    const double w = 1.5 * rho[k] * e * std::sqrt(x);
-    num += w * gap_rate[k] - rho[k] * de * x * std::sqrt(x);
+    const double w = 1.5 * rho[k] * e * sx[k];
+    num += w * gap_rate[k] - rho[k] * de * x * sx[k];
     den += w;
   }
   if (!(den > 0.0) || !(xs[flange] > 0.0)) return 0.0;
   const double d_rate = num / den;
-  const double n_f = rho[flange] * xs[flange] * std::sqrt(xs[flange]);
-  const double dn_f = 1.5 * rho[flange] * std::sqrt(xs[flange]) * (d_rate - gap_rate[flange]);
+  const double n_f = rho[flange] * xs[flange] * sx[flange];
+  const double dn_f = 1.5 * rho[flange] * sx[flange] * (d_rate - gap_rate[flange]);
   const double tf = s * tau[flange];
   return dn_f * (sl.sin[flange] - tf * sl.cos[flange]) + n_f * (sl.cos[flange] + tf * sl.sin[flange]) * angle_rate[flange];
 }
@@ -200,8 +201,8 @@ namespace {
 struct SideResult {
   ContactRow row;
   double cos[2] = {1, 1}, sin[2] = {0, 0};  // of the side's slots' contact angles in `row` (load_side)
-  double slope = 1;                         // dyc/dy at q (load_side)
-  double q = 0;                   // the axle shift looked up (load_side)
+  double slope = 1;                         // dyc/dy at q, over one table step (load_side)
+  double local_slope = 1;                   // dyc/dy of the map itself at q (load_side)
   ContactTable::SlotSlopes cell;  // the slots' rates per inch of yc there (load_side)
   double approach = std::numeric_limits<double>::quiet_NaN();        // the first pass's approach
   double split_approach = std::numeric_limits<double>::quiet_NaN();  // the second pass's (creep_side)
@@ -214,7 +215,7 @@ struct SideResult {
 };
 
 void load_side(const ProfileLaw& law, int side, double q, double load, SideResult& r) {
-  law.table->lookup(law.table->rail_level_shift(q), static_cast<Side>(side), r.row, r.cell);
+  law.table->lookup(law.table->rail_level_shift(q, &r.local_slope), static_cast<Side>(side), r.row, r.cell);
   // dyc/dy, the rail-level rate of the lateral creepage: the map is piecewise linear, its slope
   // steps at every node (from 1.8 to 6.8 to 1.0 within 0.0001 in where the flange takes the
   // contact on AAR-1B/136RE), and a step in it is a step in the lateral creep force at any
@@ -224,7 +225,6 @@ void load_side(const ProfileLaw& law, int side, double q, double load, SideResul
   const double dq = law.table->rows()[1].y - law.table->rows()[0].y;
   r.slope = (law.table->rail_level_shift(q + dq) - law.table->rail_level_shift(q - dq)) / (2.0 * dq);
   const double s = side == left ? 1.0 : -1.0;
-  r.q = q;
   const double tau[2] = {0.0, 0.0};
   r.approach = std::numeric_limits<double>::quiet_NaN();  // no start for the first pass
   const Slots sl(r.row.point[side]);
@@ -283,12 +283,10 @@ void creep_side(const ProfileLaw& law, int side, double load, const Kinematics& 
 double flange_rate(const ProfileLaw& law, int side, const SideResult& r) {
   if (!(r.normal[flange] > 0.0)) return 0.0;
   const double s = side == left ? 1.0 : -1.0;
-  double local = 1.0;
-  law.table->rail_level_shift(r.q, &local);
   double gap_rate[2], angle_rate[2];
   for (int k = 0; k < 2; ++k) {
-    gap_rate[k] = s * local * r.cell.gap[k];
-    angle_rate[k] = s * local * r.cell.angle[k];
+    gap_rate[k] = s * r.local_slope * r.cell.gap[k];
+    angle_rate[k] = s * r.local_slope * r.cell.angle[k];
   }
   const Slots sl(r.row.point[side], r.cos, r.sin);
   return flange_force_rate(sl, r.tau, s, law.params.equilibrium_floor, r.split_approach, gap_rate, angle_rate);

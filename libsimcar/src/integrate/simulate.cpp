@@ -826,12 +826,11 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
   require_in_range("tolerance", s.tolerance, 1e-8, 0.1, "");
   require_in_range("max_step", s.max_step, 1e-6, 1.0, "s");
   if (!(s.output_interval >= 0.0)) throw InputError("output_interval", "must be >= 0 s");
-  const Integrator method = resolve(s.method, m.profile_law.has_value(), s.dt);
-  Settings fixed = s;  // the step of reduced-lagged and the observation interval of full
-  fixed.method = method;
-  fixed.dt = fixed_step(s.dt);
   Settings given = s;
-  given.method = method;
+  given.method = resolve(s.method, m.profile_law.has_value(), s.dt);
+  const Integrator method = given.method;
+  Settings fixed = given;  // the step of reduced-lagged and the observation interval of full
+  fixed.dt = fixed_step(s.dt);
   require_in_range("duration_s", duration, 0.0, 1e6, "s");
   if (course.track == nullptr) throw InputError("track", "the course has no track");
   Emitter emit{m, course, observe, {}};
