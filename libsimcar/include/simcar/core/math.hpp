@@ -17,8 +17,9 @@ inline double magnitude(double x, double y) { return std::sqrt(x * x + y * y); }
 /// pattern divided by three (the exponent's third, Kahan's initial guess, within 3.2 %), two
 /// of Halley's steps y (y^3 + 2x)/(2y^3 + x) (cubic convergence: 4e-5, then 6e-14) and a
 /// Newton step. For the profile law's load split (contact/law.cpp), whose cube roots were 9-14 %
-/// of a run; the report's approximate law keeps std::cbrt, so that its results stay bit for
-/// bit. Outside the normal positive doubles, std::cbrt.
+/// of a run, and the approximate law's R^(2/3) (wheelrail/approximate.hpp), where std::cbrt and
+/// its frexp and scalbn were a tenth of the default sample run. Outside the normal positive
+/// doubles, std::cbrt.
 inline double cube_root(double x) {
   if (!(x >= 2.2250738585072014e-308 && x <= 1.7976931348623157e308)) return std::cbrt(x);
   std::uint64_t i;

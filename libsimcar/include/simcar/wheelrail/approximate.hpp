@@ -121,7 +121,7 @@ inline double direction_cosine(double own, double other) {
 inline double lateral_tread_force(const Law& law, double nu_x, double nu_y, double vertical_load) {
   const double v = std::max(vertical_load, 0.0);
   const double ratio = v / law.v_static;
-  const double linear = law.f22 * std::cbrt(ratio * ratio) * nu_y;
+  const double linear = law.f22 * cube_root(ratio * ratio) * nu_y;
   const double bound = direction_cosine(nu_y, nu_x) * law.mu * v;
   return std::copysign(std::min(std::fabs(linear), bound), nu_y);
 }
