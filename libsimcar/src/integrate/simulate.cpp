@@ -598,7 +598,8 @@ class TrBdf2 {
   }
 
   // solves the stage equations by Newton: modified (the factorised N of the kept Jacobian), or
-  // with `full` a fresh Jacobian at every iterate and the update halved while the residual
+  // with `full` a fresh Jacobian at every iterate (the full model: at every iterate after one
+  // whose update did not halve the residual) and the update halved while the residual
   // (over the weights) does not fall, which a piecewise-linear system needs where an element
   // changes segment during the iteration; false if it does not converge
   bool stage(const State& base, double hd, const InputVector& u, bool inertia, bool full, State& z, RunStats& st) {
@@ -611,8 +612,9 @@ class TrBdf2 {
     double eta = std::pow(std::max(eta_, 1e-16), 0.8);
     bool refreshed = false;
     State r = residual(base, hd, u, inertia, z, st);
+    bool fresh = true;  // full: form the Jacobian at this iterate
     for (int it = 0; it < s_.newton.max_iterations; ++it) {
-      if (full) {
+      if (full && fresh) {
         jacobian(z, u, st);
         factor(hd, inertia, st);
       }
@@ -655,11 +657,18 @@ class TrBdf2 {
       State zt = z + dz;
       State rt = residual(base, hd, u, inertia, zt, st);
       const double r0 = norm(r);
-      for (int b = 0; b < s_.newton.max_backtracks && !(norm(rt) <= r0); ++b) {
+      int b = 0;
+      for (; b < s_.newton.max_backtracks && !(norm(rt) <= r0); ++b) {
         dz *= 0.5;
         zt = z + dz;
         rt = residual(base, hd, u, inertia, zt, st);
       }
+      // on the full model, the Jacobian is kept while a whole update cuts the residual by half
+      // at least (on the sample run 0.67 times the Jacobians, the same evaluations). Not on the
+      // reduced model: there it changed the path at folds, and edge runs' verdicts with it
+      // (5/11's wheel lift and x/9's wheel drop differed between tolerances 1e-3 and 1e-4;
+      // docs/performance.md)
+      fresh = !inertia || b > 0 || !(norm(rt) <= 0.5 * r0);
       z = zt;
       r = rt;
       if (dz.cwiseAbs().cwiseQuotient(weight_).maxCoeff() <= kappa) {

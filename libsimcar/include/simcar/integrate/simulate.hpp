@@ -39,7 +39,7 @@
 ///    reduction), full-implicit for the profile law. With the profile law's elastic
 ///    tread/flange split a flange strike on massless trucks is a relaxation cycle of period
 ///    about B_Y/K that does not converge with the step (docs/contact.md); the trucks'
-///    masses (full-implicit) make it a smooth strike, at a twenty-eighth of the evaluations.
+///    masses (full-implicit) make it a smooth strike, at about a twenty-seventh of the evaluations.
 
 #include <array>
 #include <functional>
