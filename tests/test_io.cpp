@@ -18,6 +18,7 @@
 
 #include "simcar/io/number.hpp"
 #include "simcar/run/batch.hpp"
+#include "simcar/run/expected.hpp"
 #include "simcar/run/run.hpp"
 #include "simcar/run/study.hpp"
 #include "simcar/output/criteria.hpp"
@@ -551,4 +552,45 @@ TEST_CASE("timeseries numbers: io::format_general writes exactly std::to_chars's
   INFO("first difference: " << first_difference);
   CHECK(differ == 0);
   CHECK(compared > 1500000);
+}
+
+TEST_CASE("stated results: a quantity the study cannot give says why (not in the study, failed, no limit in range)",
+          "[io][study]") {
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_stated_results";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {  // a study's results.json: a failed run; limits without a value (none in range, failed) and with one
+    std::ofstream(dir / "results.json") << R"({"runs": [{"id": "r-failed", "status": "failed"}],
+      "limits": [{"id": "l-none", "critical_value": null, "note": "the measure is crossed at both ends of the range"},
+                 {"id": "l-error", "critical_value": null, "note": "", "error": "the probe failed"},
+                 {"id": "l-ok", "critical_value": 1.25, "note": ""}]})";
+    const auto row = [](const std::string& quantity) {
+      return R"({"section": "x", "statement": "s", "report": "r", "verdict": "agrees", "quantity": )" + quantity +
+             R"(, "compare": {"kind": "near", "value": 1.25, "tolerance": 0.01}})";
+    };
+    std::ofstream(dir / "expected.json")
+        << "{\"rows\": [" << row(R"({"run": "r-missing", "peak": "axle1_left_lateral_force_lbf"})") << ","
+        << row(R"({"run": "r-failed", "peak": "axle1_left_lateral_force_lbf"})") << ","
+        << row(R"({"runs": ["r-failed"], "peak": "axle1_left_lateral_force_lbf", "aggregate": "max"})") << ","
+        << row(R"({"limit": "l-missing"})") << "," << row(R"({"limit": "l-none"})") << ","
+        << row(R"({"limit": "l-error"})") << "," << row(R"({"limits": ["l-none"], "aggregate": "min"})") << ","
+        << row(R"({"limit": "l-ok"})") << "]}";
+  }
+  const std::vector<StatedResult> r = compare_stated_results(dir.string(), (dir / "expected.json").string());
+  REQUIRE(r.size() == 8);
+  const std::vector<std::string> why{"not in this study",
+                                     "run failed",
+                                     "run failed",
+                                     "not in this study",
+                                     "no limit in the searched range (the measure is crossed at both ends of the range)",
+                                     "limit search failed",
+                                     "no limit in the searched range (the measure is crossed at both ends of the range)"};
+  for (std::size_t i = 0; i < why.size(); ++i) {
+    INFO("row " << i);
+    CHECK(r[i].ours == why[i]);
+    CHECK(r[i].verdict == "n/a");
+  }
+  CHECK(r[7].verdict == "agrees");
+  CHECK(r[7].ours == "1.25");
+  fs::remove_all(dir);
 }

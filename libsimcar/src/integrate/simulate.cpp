@@ -598,8 +598,9 @@ class TrBdf2 {
   }
 
   // solves the stage equations by Newton: modified (the factorised N of the kept Jacobian), or
-  // with `full` a fresh Jacobian at every iterate (the full model: at every iterate after one
-  // whose update did not halve the residual) and the update halved while the residual
+  // with `full` a fresh Jacobian at every iterate (the full model: at a stage's first iterate,
+  // after an update that was halved or did not halve the residual, and in place of a kept
+  // Jacobian's update that does not lower it) and the update halved while the residual
   // (over the weights) does not fall, which a piecewise-linear system needs where an element
   // changes segment during the iteration; false if it does not converge
   bool stage(const State& base, double hd, const InputVector& u, bool inertia, bool full, State& z, RunStats& st) {
@@ -657,6 +658,10 @@ class TrBdf2 {
       State zt = z + dz;
       State rt = residual(base, hd, u, inertia, zt, st);
       const double r0 = norm(r);
+      if (!fresh && !(norm(rt) <= r0)) {  // a kept Jacobian's update that does not lower the
+        fresh = true;                      // residual: form it afresh here and retry (no halving)
+        continue;
+      }
       int b = 0;
       for (; b < s_.newton.max_backtracks && !(norm(rt) <= r0); ++b) {
         dz *= 0.5;
@@ -664,10 +669,9 @@ class TrBdf2 {
         rt = residual(base, hd, u, inertia, zt, st);
       }
       // on the full model, the Jacobian is kept while a whole update cuts the residual by half
-      // at least (on the sample run 0.67 times the Jacobians, the same evaluations). Not on the
-      // reduced model: there it changed the path at folds, and edge runs' verdicts with it
-      // (5/11's wheel lift and x/9's wheel drop differed between tolerances 1e-3 and 1e-4;
-      // docs/performance.md)
+      // at least. Not on the reduced model: there it changed the path at folds, and edge runs'
+      // verdicts with it (5/11's wheel lift and x/9's wheel drop differed between tolerances
+      // 1e-3 and 1e-4; docs/performance.md)
       fresh = !inertia || b > 0 || !(norm(rt) <= 0.5 * r0);
       z = zt;
       r = rt;

@@ -37,11 +37,12 @@ std::string fmt(double v, int digits = 4) {
   return s.str();
 }
 
-// a quantity's value: a number, a truth, or nothing (not in the study, or failed)
+// a quantity's value: a number, a truth, or nothing (not in the study, failed, or a limit
+// search that found no limit in its range), with the reason in `text`
 struct Value {
   bool present = false, is_bool = false, truth = false;
   double number = 0;
-  std::string text;  // how it reads on the page
+  std::string text = "not in this study";  // how it reads on the page
 };
 
 class Study {
@@ -50,6 +51,19 @@ class Study {
     const json results = read_json(dir_ / "results.json");
     for (const json& r : results.at("runs")) runs_[r.at("id").get<std::string>()] = r;
     for (const json& l : results.at("limits")) limits_[l.at("id").get<std::string>()] = l;
+  }
+  // why run `id` has no summary
+  std::string run_absence(const std::string& id) const {
+    const auto r = runs_.find(id);
+    return r == runs_.end() ? "not in this study" : "run failed";
+  }
+  // why limit `id` has no critical value: missing, failed, or none in the searched range
+  std::string limit_absence(const std::string& id) const {
+    const auto l = limits_.find(id);
+    if (l == limits_.end()) return "not in this study";
+    if (l->second.contains("error")) return "limit search failed";
+    const std::string note = l->second.value("note", "");
+    return "no limit in the searched range" + (note.empty() ? std::string() : " (" + note + ")");
   }
   // a run's summary, or null when the run is missing or failed
   const RunSummary* summary(const std::string& id) {
@@ -81,7 +95,10 @@ class Study {
 Value run_value(Study& st, const std::string& id, const json& q, const std::string& where) {
   Value v;
   const RunSummary* s = st.summary(id);
-  if (s == nullptr) return v;
+  if (s == nullptr) {
+    v.text = st.run_absence(id);
+    return v;
+  }
   v.present = true;
   if (q.contains("peak")) {
     const std::string of = q.value("of", "max");
@@ -109,10 +126,13 @@ Value quantity(Study& st, const json& q, const std::string& where) {
   if (q.contains("run")) return run_value(st, q.at("run").get<std::string>(), q, where);
   if (q.contains("limit")) {
     Value v;
-    if (const auto c = st.limit(q.at("limit").get<std::string>())) {
+    const std::string id = q.at("limit").get<std::string>();
+    if (const auto c = st.limit(id)) {
       v.present = true;
       v.number = *c;
       v.text = fmt(*c, 4);
+    } else {
+      v.text = st.limit_absence(id);
     }
     return v;
   }
@@ -126,6 +146,7 @@ Value quantity(Study& st, const json& q, const std::string& where) {
       v.present = true;
     }
     if (v.present) v.text = fmt(v.number, 4) + " (" + agg + " of " + std::to_string(q.at("limits").size()) + ")";
+    else if (!q.at("limits").empty()) v.text = st.limit_absence(q.at("limits")[0].get<std::string>());
     return v;
   }
   if (!q.contains("runs")) bad(where, "a quantity needs run, runs, limit or limits");
@@ -155,7 +176,10 @@ Value quantity(Study& st, const json& q, const std::string& where) {
     }
     v.present = true;
   }
-  if (!v.present) return v;
+  if (!v.present) {
+    if (!q.at("runs").empty()) v.text = st.run_absence(q.at("runs")[0].get<std::string>());
+    return v;
+  }
   if (agg == "argmax") {
     const double at = v.number;
     v.number = best_by;
@@ -217,7 +241,7 @@ std::vector<StatedResult> compare_stated_results(const std::string& out_dir, con
       }
       const Value v = quantity(st, r.at("quantity"), where);
       if (!v.present) {
-        s.ours = "not in this study";
+        s.ours = v.text;
         s.verdict = "n/a";
       } else {
         s.ours = v.text;
