@@ -23,7 +23,7 @@
 // the full model, also force_err_pct,
 // the accuracy the comparison is made at: the largest error of the 16 extremes (maximum and
 // minimum) of the eight wheels' lateral forces at the observation points, in % of each
-// force's largest magnitude, against full-implicit at tolerance 1e-7 (the converged run,
+// force's largest magnitude, against full-trbdf2 at tolerance 1e-7 (the converged run,
 // computed once). CVODE is also run at rtol 3e-4 and 1e-4 on the sample run, to compare at
 // the same accuracy (docs/performance.md).
 #include <benchmark/benchmark.h>
@@ -208,6 +208,7 @@ enum class Method {
   reduced_fixed,
   full_dopri,
   full_implicit,
+  full_trbdf2,
   cvode_fd,
   cvode_analytic,
   cvode_analytic_rtol_3e_4,
@@ -234,6 +235,7 @@ Outcome run(Method method, const Scenario& s, const Prepared& p, const model::St
       set.absolute_tolerance = s.full_absolute_tolerance;
       break;
     case Method::full_implicit: set.method = integrate::Integrator::full_implicit; break;
+    case Method::full_trbdf2: set.method = integrate::Integrator::full_trbdf2; break;
     case Method::cvode_fd: return run_cvode(s, p, x0, false);
     case Method::cvode_analytic: return run_cvode(s, p, x0, true);
     case Method::cvode_analytic_rtol_3e_4: return run_cvode(s, p, x0, true, 3e-4);
@@ -242,11 +244,12 @@ Outcome run(Method method, const Scenario& s, const Prepared& p, const model::St
   return run_simcar(s, p, x0, set);
 }
 
-// the converged run the sample's accuracy is measured against: full-implicit at tolerance 1e-7
+// the converged run the sample's accuracy is measured against: full-trbdf2 (TR-BDF2, a method
+// independent of full-implicit's NDF and of CVODE's BDF) at tolerance 1e-7
 const Outcome& converged_sample(const Scenario& s, const Prepared& p, const model::State& x0) {
   static const Outcome o = [&] {
     integrate::Settings set;
-    set.method = integrate::Integrator::full_implicit;
+    set.method = integrate::Integrator::full_trbdf2;
     set.tolerance = 1e-7;
     set.output_interval = kObserve;
     return run_simcar(s, p, x0, set);
@@ -308,6 +311,7 @@ SIMCAR_PEER(reduced_default);
 SIMCAR_PEER(reduced_fixed);
 SIMCAR_PEER(full_dopri);
 SIMCAR_PEER(full_implicit);
+SIMCAR_PEER(full_trbdf2);
 SIMCAR_PEER(cvode_fd);
 SIMCAR_PEER(cvode_analytic);
 // CVODE at tighter tolerances: the comparison at the same accuracy (force_err_pct)

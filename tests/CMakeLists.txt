@@ -18,6 +18,7 @@ add_executable(simcar_tests
   test_modes.cpp
   test_report_verdicts.cpp
   test_integrate.cpp
+  test_ndf.cpp
   test_report_parameters.cpp
   test_output.cpp
   test_io.cpp

@@ -310,9 +310,13 @@ TEST_CASE("model::jacobian agrees with central differences of the whole model", 
   CHECK(checked >= 6 * model::kStates * 9 / 10);  // at most a tenth of the columns at a knee
 }
 
-// --- full-implicit: TR-BDF2 on the full 32-state model (integrate/simulate.hpp) ---------------
+// --- full-implicit (the NDF, integrate/ndf.hpp) and full-trbdf2 (TR-BDF2) on the full model ---
 
 namespace {
+
+// the full model's two implicit, error-controlled integrators, independent methods
+constexpr integrate::Integrator kImplicitFull[] = {integrate::Integrator::full_implicit,
+                                                   integrate::Integrator::full_trbdf2};
 
 // the channels whose peaks are compared: the lead wheelset's lateral forces, a truck's lateral
 // force, the body and a truck's lateral displacements, a bolster's roll
@@ -333,7 +337,8 @@ double peak_difference(const nlohmann::json& a, const nlohmann::json& b, const s
 
 }  // namespace
 
-TEST_CASE("full-implicit: the sample's peaks within 1 % of Dormand-Prince at a tight tolerance, in fewer steps",
+TEST_CASE("full-implicit and full-trbdf2: the sample's peaks within 1 % of Dormand-Prince at a tight tolerance, "
+          "in fewer steps",
           "[integrate]") {
   Scenario s = load_scenario("", {"integrator=full"});
   s.full_relative_tolerance = 1e-9;
@@ -341,66 +346,74 @@ TEST_CASE("full-implicit: the sample's peaks within 1 % of Dormand-Prince at a t
   s.dt_s = 5e-5;  // Dormand-Prince observed every 0.05 ms (its dense output): the strikes' peaks are sharp
   const Outcome reference = outcome_of(s);
   REQUIRE_FALSE(reference.failed);
-  s.integrator = integrate::Integrator::full_implicit;
-  const Outcome implicit = outcome_of(s);
-  INFO(implicit.error);
-  REQUIRE_FALSE(implicit.failed);
-  for (const std::string& c : kFullChannels) {
-    INFO("channel " << c << ": " << implicit.peaks.at(c).dump() << " against " << reference.peaks.at(c).dump());
-    CHECK(peak_difference(implicit.peaks, reference.peaks, c) <= 0.01);
+  for (const auto method : kImplicitFull) {
+    s.integrator = method;
+    const Outcome implicit = outcome_of(s);
+    INFO(integrate::to_string(method) << ": " << implicit.error);
+    REQUIRE_FALSE(implicit.failed);
+    for (const std::string& c : kFullChannels) {
+      INFO("channel " << c << ": " << implicit.peaks.at(c).dump() << " against " << reference.peaks.at(c).dump());
+      CHECK(peak_difference(implicit.peaks, reference.peaks, c) <= 0.01);
+    }
+    CHECK(implicit.steps * 5 < reference.steps);  // its step follows accuracy, not the stiffest slope
   }
-  CHECK(implicit.steps * 5 < reference.steps);  // its step follows accuracy, not the stiffest slope
 }
 
-TEST_CASE("full-implicit: converges on Dormand-Prince as the tolerance tightens", "[integrate]") {
+TEST_CASE("full-implicit and full-trbdf2: converge on Dormand-Prince as the tolerance tightens", "[integrate]") {
   Scenario s = load_scenario("", {"integrator=full"});
   s.full_relative_tolerance = 1e-9;
   s.full_absolute_tolerance = 1e-11;
   const double reference = run_scenario(s, {}).peak_axle1_left_force_lbf;
-  s.integrator = integrate::Integrator::full_implicit;
-  double previous_error = 1.0;
-  long previous_steps = 0;
-  for (double tol : {1e-2, 1e-3, 1e-4}) {
-    s.tolerance = tol;
-    const RunResult r = run_scenario(s, {});
-    const double e = std::fabs(r.peak_axle1_left_force_lbf / reference - 1.0);
-    INFO("tolerance " << tol << ": peak " << r.peak_axle1_left_force_lbf << " lb against " << reference << ", "
-                      << r.stats.steps << " steps");
-    CHECK(r.stats.steps > previous_steps);
-    CHECK(e < std::max(previous_error, 1e-4));  // closer, down to 0.01 % (the reference's own error)
-    previous_error = e;
-    previous_steps = r.stats.steps;
+  for (const auto method : kImplicitFull) {
+    s.integrator = method;
+    double previous_error = 1.0;
+    long previous_steps = 0;
+    for (double tol : {1e-2, 1e-3, 1e-4}) {
+      s.tolerance = tol;
+      const RunResult r = run_scenario(s, {});
+      const double e = std::fabs(r.peak_axle1_left_force_lbf / reference - 1.0);
+      INFO(integrate::to_string(method) << " at tolerance " << tol << ": peak " << r.peak_axle1_left_force_lbf
+                                        << " lb against " << reference << ", " << r.stats.steps << " steps");
+      CHECK(r.stats.steps > previous_steps);
+      CHECK(e < std::max(previous_error, 1e-4));  // closer, down to 0.01 % (the reference's own error)
+      previous_error = e;
+      previous_steps = r.stats.steps;
+    }
+    // measured at 1e-4: full-implicit under 0.001 %, full-trbdf2 0.009 %
+    CHECK(previous_error <= 5e-4);
   }
-  CHECK(previous_error <= 5e-4);  // measured 0.005 % at 1e-4 (0.012 % before the Newton test of stage())
 }
 
-TEST_CASE("report accuracy: full-implicit's peaks within 1 % of Dormand-Prince on report runs", "[report][integrate]") {
+TEST_CASE("report accuracy: full-implicit's and full-trbdf2's peaks within 1 % of Dormand-Prince on report runs",
+          "[report][integrate]") {
   const Study study = load_study(kStudy);
   const std::vector<std::string> picked{"10-1", "C-5", "5-10"};
-  std::vector<Outcome> out(2 * picked.size());
+  constexpr int kMethods = 3;  // full-implicit, full-trbdf2, then the reference (full)
   const int n = static_cast<int>(picked.size());
-  parallel_for(2 * n, 0, [&](int job) {
+  std::vector<Outcome> out(static_cast<std::size_t>(kMethods * n));
+  parallel_for(kMethods * n, 0, [&](int job) {
     Scenario s = report_scenario(report_run(study, picked[static_cast<std::size_t>(job % n)]));
-    s.integrator = job < n ? integrate::Integrator::full_implicit : integrate::Integrator::full;
+    s.integrator = job / n < 2 ? kImplicitFull[job / n] : integrate::Integrator::full;
     // the flange strikes' peaks are sharp: the reference observed every 0.05 ms (full's dt_s),
-    // full-implicit at tolerance 1e-4; at the default 1e-3, C/5's axle 1 left and truck A
-    // lateral force peaks are 1.1 and 1.6 % off (docs/performance.md)
+    // the implicit ones at tolerance 1e-4; at the default 1e-3 the worst peaks are 1.1 % off
+    // (full-implicit, C/5's axle 1 left lateral force) and 0.93 % (full-trbdf2, C/5's axle 3)
     s.dt_s = 5e-5;
     s.tolerance = 1e-4;
     s.full_relative_tolerance = 1e-9;
     s.full_absolute_tolerance = 1e-11;
     out[static_cast<std::size_t>(job)] = outcome_of(s);
   });
-  for (std::size_t j = 0; j < picked.size(); ++j) {
-    const Outcome &a = out[j], &c = out[j + picked.size()];
-    INFO("run " << picked[j] << (a.failed ? ": full-implicit failed: " + a.error : "")
-                << (c.failed ? ": full failed: " + c.error : ""));
-    REQUIRE(a.failed == c.failed);
-    if (a.failed) continue;
-    CHECK(a.derailed == c.derailed);
-    for (const std::string& ch : kFullChannels) {
-      INFO("channel " << ch << ": " << a.peaks.at(ch).dump() << " against " << c.peaks.at(ch).dump());
-      CHECK(peak_difference(a.peaks, c.peaks, ch) <= 0.01);
+  for (int m = 0; m < 2; ++m)
+    for (std::size_t j = 0; j < picked.size(); ++j) {
+      const Outcome &a = out[static_cast<std::size_t>(m * n) + j], &c = out[static_cast<std::size_t>(2 * n) + j];
+      INFO("run " << picked[j] << ", " << integrate::to_string(kImplicitFull[m])
+                  << (a.failed ? ": it failed: " + a.error : "") << (c.failed ? ": full failed: " + c.error : ""));
+      REQUIRE(a.failed == c.failed);
+      if (a.failed) continue;
+      CHECK(a.derailed == c.derailed);
+      for (const std::string& ch : kFullChannels) {
+        INFO("channel " << ch << ": " << a.peaks.at(ch).dump() << " against " << c.peaks.at(ch).dump());
+        CHECK(peak_difference(a.peaks, c.peaks, ch) <= 0.01);
+      }
     }
-  }
 }

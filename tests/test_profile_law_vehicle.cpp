@@ -261,7 +261,7 @@ TEST_CASE("profile law under auto: a flange strike converges with the tolerance"
   // sinusoid limits, docs/contact.md "Both laws compared"), four rail lengths: the lead outer
   // wheel strikes its flange. With massless trucks (reduced-newton) the strike is a relaxation
   // cycle that does not converge with the step; auto takes the full model, whose peak force
-  // converges (measured: 31,811, 31,844, 31,852 lb at 1e-3, 1e-4, 1e-5) with no fallback steps
+  // converges (measured: 31,817, 31,848, 31,851 lb at 1e-3, 1e-4, 1e-5) with no fallback steps
   const std::string scenario = std::string(SIMCAR_SOURCE_DIR) + "/examples/scenarios/report/sample.json";
   const std::vector<std::string> strike{
       "readings.body_roll_inertia=centerplate", "track.curve_deg=5",  "track.gauge_min_in=57.75",

@@ -5,6 +5,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <algorithm>
+#include <array>
 #include <memory>
 #include <cmath>
 #include <limits>
@@ -14,6 +15,7 @@
 #include "simcar/core/error.hpp"
 #include "simcar/model/linear.hpp"
 #include "simcar/core/units.hpp"
+#include "simcar/integrate/ndf.hpp"
 #include "simcar/integrate/newton_matrix.hpp"
 
 namespace simcar::integrate {
@@ -367,6 +369,29 @@ RunStats run_reduced_newton(const model::Model& m, const Course& course, const S
   return st;
 }
 
+// The error-controlled steps' scale floors of each state (their weights are tolerance (floor +
+// running peak |x_i|)): 0.01 in and 0.1 in/s for the lateral, vertical and bending
+// displacements, 1e-4 rad and 1e-3 rad/s for the angles (Settings::tolerance)
+State error_floors() {
+  State floor;
+  for (int k = 0; k < kDof; ++k) {
+    const bool length = k == model::body_lateral || k == model::body_vertical || k == model::body_vertical_bending ||
+                        k == model::body_lateral_bending || k == model::truck_a_lateral || k == model::truck_b_lateral;
+    floor[2 * k] = length ? 0.01 : 1e-4;     // in or rad
+    floor[2 * k + 1] = length ? 0.1 : 1e-3;  // in/s or rad/s
+  }
+  return floor;
+}
+
+// the error-controlled steps' largest step: Settings::max_step, and kJointStepFraction of the
+// time a joint's characteristic length takes to pass (App. B.3.7 x_J / v)
+double largest_step(const Course& course, const Settings& s) {
+  const auto& spec = course.track->spec();
+  if (course.speed <= 0.0) return s.max_step;
+  return std::min(s.max_step, kJointStepFraction * std::min(spec.lateral_joint_length, spec.vertical_joint_length) /
+                                  course.speed);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The adaptive reduced-newton: TR-BDF2 on the index-1 DAE of the reduced model.
 //
@@ -423,16 +448,9 @@ RunStats run_reduced_newton(const model::Model& m, const Course& course, const S
 // is I - d h J_f and whose error is measured on all 32 states.
 class TrBdf2 {
  public:
-  TrBdf2(const model::Model& m, const Settings& s) : m_(m), s_(s) {
-    for (int k = 0; k < kDof; ++k) {
-      const bool length = k == model::body_lateral || k == model::body_vertical || k == model::body_vertical_bending ||
-                          k == model::body_lateral_bending || k == model::truck_a_lateral ||
-                          k == model::truck_b_lateral;
-      floor_[2 * k] = length ? 0.01 : 1e-4;     // in or rad
-      floor_[2 * k + 1] = length ? 0.1 : 1e-3;  // in/s or rad/s
-      // the truck equations' residuals, Q_k, in velocity units (over its own linear damping)
-      scale_[k] = 1.0;
-    }
+  TrBdf2(const model::Model& m, const Settings& s) : m_(m), s_(s), floor_(error_floors()) {
+    // the truck equations' residuals, Q_k, in velocity units (over its own linear damping)
+    scale_.setOnes();
     const model::Linearization lin = model::linearize(m);
     for (int k = kBodyDof; k < kDof; ++k) {
       const double c = std::fabs(lin.F(2 * k + 1, 2 * k + 1)) * m.mass[k];
@@ -732,11 +750,7 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
   emit(0.0, x0, in0, stepper.data());
   const std::vector<double> events = joint_times(course, duration);
   std::size_t next_event = 0;
-  const auto& spec = course.track->spec();
-  double h_max = s.max_step;
-  if (course.speed > 0.0)
-    h_max = std::min(
-        h_max, kJointStepFraction * std::min(spec.lateral_joint_length, spec.vertical_joint_length) / course.speed);
+  const double h_max = largest_step(course, s);
   // where Newton fails at steps down to kFallbackStep, kFallbackRun fixed steps (below)
   constexpr double kFallbackStep = 1e-4;
   constexpr int kFallbackRun = 20;
@@ -831,6 +845,98 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
   return st;
 }
 
+// The full model's simcar::integrate::Ndf system: x' = f(x, u(t)), its inputs cached by time
+// (a step evaluates only at its end time), every evaluation counted
+struct FullSystem {
+  const model::Model& m;
+  const Course& course;
+  RunStats& st;
+  double fd_step;
+  model::Data d{};
+  double time = std::numeric_limits<double>::quiet_NaN();
+  track::Inputs in{};
+  InputVector u = InputVector::Zero();
+
+  void at(double t) {
+    if (t == time) return;
+    in = course.inputs(t);
+    u = input_vector(in);
+    time = t;
+  }
+  void rates(double t, const State& z, State& f) {
+    at(t);
+    model::derivative(m, z, u, d, f);
+    ++st.evaluations;
+  }
+  void jacobian(double t, const State& z, model::StateMatrix& J) {
+    at(t);
+    model::jacobian(m, z, u, d, J, fd_step);
+    ++st.evaluations;
+    ++st.jacobians;
+  }
+};
+
+// full-implicit's highest order. At 5 (BDF5, A(alpha)-stable with alpha 51 degrees only) one
+// edge run at the default tolerance went astray: the profile law's 10 deg, 90 ft sinusoid of
+// 0.609 in (docs/contact.md) was crossed at 555 ft, where at orders up to 4 and at every
+// tighter tolerance (1e-4 to 1e-6, and TR-BDF2 at 1e-5) its margin is +0.040 in; on the sample
+// run 4 costs the same as 5 (19,255 against 19,213 evaluations) at an error of 0.31 % against
+// 0.32 % (bench_cvode's force_err_pct).
+constexpr int kFullImplicitMaxOrder = 4;
+
+// full-implicit: the NDF of orders 1-4 (integrate/ndf.hpp) on the full 32-state model.
+// Unlike TR-BDF2's, its steps do not end at the joints: a multistep method's history spans
+// the joint's cusp either way, and its error estimate sees the cusp and shortens the step
+// (as CVODE does, bench_cvode); the step is at most largest_step(). Observed at every
+// accepted step (the model evaluated afresh at the step's end) and at each multiple of
+// Settings::output_interval (the step's interpolating polynomial). Below kMinStep the run
+// fails: the full model's step equation has a solution for a small enough step, but at a
+// kink of an element (a friction element's stick-slip edge) the error of order 1 falls only
+// in proportion to the step, so a tight tolerance needs short steps there (1e-7: 5e-9 s).
+RunStats run_full_implicit(const model::Model& m, const Course& course, const Settings& s, double duration,
+                           const State& x0, Emitter& emit, RunStats& st) {
+  constexpr double kMinStep = 1e-10;
+  FullSystem sys{m, course, st, s.newton.fd_step};
+  Ndf<FullSystem> ndf(sys, error_floors(), s.tolerance, s.newton.ndf_tolerance, kFullImplicitMaxOrder);
+  const double h_max = largest_step(course, s);
+  ndf.start(0.0, x0, std::min(1e-3, h_max));
+  sys.at(0.0);
+  model::evaluate(m, x0, sys.u, sys.d);
+  emit(0.0, x0, sys.in, sys.d);
+  double t = 0.0;
+  long next_output = 1;
+  // the stepper's counts, into st before anything that may end the run (a derailment, a failure)
+  const auto counts = [&] {
+    st.factorizations = ndf.counts().factorizations;
+    st.rejected_steps = ndf.counts().rejected;
+  };
+  while (t < duration * (1.0 - 1e-14)) {
+    ndf.set_step(std::min({ndf.next_step(), h_max, duration - t}));
+    while (!ndf.attempt(t))
+      if (ndf.next_step() < kMinStep) {
+        counts();
+        fail(course, t,
+             "full-implicit: no step of at least " + detail::format_number(kMinStep) +
+                 " s met the tolerance (Newton did not converge, or the error stayed too large)");
+      }
+    ++st.steps;
+    counts();
+    const double h = ndf.last_step(), t1 = t + h;
+    if (s.output_interval > 0.0)
+      for (; next_output * s.output_interval < t1 - 1e-12; ++next_output) {
+        const double to = next_output * s.output_interval;
+        if (to > t) emit(to, ndf.interpolate((to - t) / h));
+      }
+    t = t1;
+    sys.at(t);
+    model::evaluate(m, ndf.state(), sys.u, sys.d);
+    ++st.evaluations;
+    emit(t, ndf.state(), sys.in, sys.d);
+  }
+  st.simulated_time = t;
+  return st;
+}
+
 }  // namespace
 
 RunStats simulate(const model::Model& m, const Course& course, const Settings& s, double duration, const State& x0,
@@ -856,7 +962,9 @@ RunStats simulate(const model::Model& m, const Course& course, const Settings& s
       case Integrator::reduced_newton:
         return adaptive_step(method, s.dt) ? run_adaptive(m, course, given, duration, x0, false, emit, st)
                                            : run_reduced_newton(m, course, given, duration, x0, emit, st);
-      case Integrator::full_implicit: return run_adaptive(m, course, given, duration, x0, true, emit, st);
+      case Integrator::full_implicit:
+        return run_full_implicit(m, course, given, duration, x0, emit, st);
+      case Integrator::full_trbdf2: return run_adaptive(m, course, given, duration, x0, true, emit, st);
     }
   } catch (const Derailed& stop) {
     st.derailment = stop.what;

@@ -1,15 +1,22 @@
 #pragma once
 /// \file simulate.hpp
-/// Time integration of the vehicle over a track, three ways, with the same outputs:
+/// Time integration of the vehicle over a track, on the full model or the reduced one, by five
+/// integrators with the same outputs:
 ///
 ///  - `full`: all 32 states with their masses, Boost.Odeint's adaptive Dormand-Prince 5(4)
 ///    with dense output (the reference; explicit, so its step follows the stiffest mode).
-///  - `full-implicit`: the same 32-state model by the same TR-BDF2 as reduced-newton's adaptive
-///    step, every state differential (the trucks with their masses), the Newton matrix
-///    I - d h J from the analytic model::jacobian, the step from the embedded error estimate
-///    and `tolerance` (always error-controlled: Settings::dt is unused), so the step follows
-///    the accuracy asked for, not the stiffest slope (eigenvalues to -11,300 1/s). Observed
-///    at every accepted step and at each multiple of Settings::output_interval.
+///  - `full-implicit`: the same 32-state model, every state differential (the trucks with
+///    their masses), by the variable-order NDF of orders 1-4 (integrate/ndf.hpp: Shampine &
+///    Reichelt's numerical differentiation formulas, the method of MATLAB's ode15s), the
+///    Newton matrix I - (h / alpha) J from the analytic model::jacobian, the step and order
+///    from its error estimate and `tolerance` (always error-controlled: Settings::dt is
+///    unused), so the step follows the accuracy asked for, not the stiffest slope
+///    (eigenvalues to -11,300 1/s). Observed at every accepted step and at each multiple of
+///    Settings::output_interval (the step's interpolating polynomial).
+///  - `full-trbdf2`: the same full model by the TR-BDF2 of reduced-newton's adaptive step
+///    (below) with every row differential: a second, independent error-controlled implicit
+///    integrator of the full model (full-implicit's method before the NDF), its steps ending at
+///    the joints.
 ///  - `reduced-lagged`: SIMCAR's own scheme (App. B.4.2). Truck and bolster inertia are zero;
 ///    their velocities x_2 come from one step x_2,n+1 = x_2,n - F22^-1 Q_T(x_1,n, x_2,n, u_n+1)
 ///    with the linear F22 (exactly the report's x_2 = -F22^-1 (F21 x_1 + D_2 f + G_2 u) with f
@@ -53,14 +60,15 @@
 
 namespace simcar::integrate {
 
-enum class Integrator { automatic, full, reduced_lagged, reduced_newton, full_implicit };
+enum class Integrator { automatic, full, reduced_lagged, reduced_newton, full_implicit, full_trbdf2 };
 /// The names a scenario uses (core/choices.hpp).
-constexpr std::array<Choice<Integrator>, 5> choices(Integrator) {
+constexpr std::array<Choice<Integrator>, 6> choices(Integrator) {
   return {{{Integrator::automatic, "auto"},
            {Integrator::full, "full"},
            {Integrator::reduced_lagged, "reduced-lagged"},
            {Integrator::reduced_newton, "reduced-newton"},
-           {Integrator::full_implicit, "full-implicit"}}};
+           {Integrator::full_implicit, "full-implicit"},
+           {Integrator::full_trbdf2, "full-trbdf2"}}};
 }
 
 /// The integrator that `method` stands for with a model under the profile law (`profile_law`)
@@ -70,7 +78,7 @@ constexpr std::array<Choice<Integrator>, 5> choices(Integrator) {
 /// step asked for is not dropped without a word).
 Integrator resolve(Integrator method, bool profile_law, double dt = 0.0);
 
-/// "auto", "full", "reduced-lagged", "reduced-newton", "full-implicit".
+/// "auto", "full", "reduced-lagged", "reduced-newton", "full-implicit", "full-trbdf2".
 std::string to_string(Integrator i);
 /// Throws InputError (field `integrator`) for any other name.
 Integrator integrator_from_string(const std::string& name);
@@ -92,6 +100,12 @@ struct NewtonOptions {
   /// from its contraction (eta times the last update, simulate.cpp), is below this fraction of
   /// the error weights (the tolerance's scale of each state).
   double stage_tolerance = 0.05;
+  /// full-implicit (integrate/ndf.hpp): a step's Newton iteration has converged when the
+  /// error it leaves is below this fraction of the error weights. Its share of the NDF's error
+  /// estimate is the error constant (0.10-0.32 for orders 1-5) times it, at most 0.063 of the
+  /// tolerance. (TR-BDF2's 0.05 took 1.09 times the evaluations on the sample run, for its
+  /// lateral-force extremes 0.36 % off the converged run against 0.32 %: docs/performance.md.)
+  double ndf_tolerance = 0.2;
   /// Adaptive: when an update shrinks by less than this factor, the Jacobian is formed afresh
   /// at the iterate (once a stage) and the iteration goes on with it.
   double refresh_contraction = 0.5;
@@ -105,10 +119,11 @@ struct NewtonOptions {
 inline constexpr double kJointStepFraction = 0.25;
 /// The step `reduced-lagged` and the observation interval of `full` take when Settings::dt = 0.
 inline constexpr double kDefaultFixedStep = 0.0005;
-/// Whether `method` (resolved, see resolve()) with step `dt` takes the error-controlled TR-BDF2
-/// step: full-implicit always, reduced-newton with dt = 0 (the scenarios' default).
+/// Whether `method` (resolved, see resolve()) with step `dt` takes an error-controlled step:
+/// full-implicit and full-trbdf2 always, reduced-newton with dt = 0 (the scenarios' default).
 constexpr bool adaptive_step(Integrator method, double dt) {
-  return method == Integrator::full_implicit || (method == Integrator::reduced_newton && dt == 0.0);
+  return method == Integrator::full_implicit || method == Integrator::full_trbdf2 ||
+         (method == Integrator::reduced_newton && dt == 0.0);
 }
 /// The fixed step (full: the observation interval) that `dt` stands for: itself, or
 /// kDefaultFixedStep for 0.
@@ -121,18 +136,18 @@ struct Settings {
   /// s: > 0: the fixed step of the reduced integrators and the observation interval of `full`.
   /// 0: `reduced-newton` chooses its step from its error estimate and `tolerance` (TR-BDF2,
   /// simulate.cpp); `reduced-lagged` and `full` then use kDefaultFixedStep. Unused by
-  /// `full-implicit` (always error-controlled).
+  /// `full-implicit` and `full-trbdf2` (always error-controlled).
   double dt = 0.005;
-  /// reduced-newton adaptive and full-implicit: the local error allowed per step, relative to each state's scale
-  /// (a floor plus its running peak magnitude; floors 0.01 in, 0.1 in/s, 1e-4 rad,
+  /// reduced-newton adaptive, full-implicit and full-trbdf2: the local error allowed per step,
+  /// relative to each state's scale (a floor plus its running peak magnitude; floors 0.01 in, 0.1 in/s, 1e-4 rad,
   /// 1e-3 rad/s). At the default 1e-3 the derailment and measure verdicts of the report runs
   /// are those of the fixed 0.5 ms step, but not every channel's peak is within 1 % of it
   /// (docs/performance.md), so the scenarios' default stays the fixed step.
   double tolerance = 1e-3;
-  /// reduced-newton adaptive and full-implicit: the largest step, s.
+  /// reduced-newton adaptive, full-implicit and full-trbdf2: the largest step, s.
   double max_step = 0.02;
-  /// reduced-newton adaptive and full-implicit: besides every accepted step, the observer is called at every
-  /// multiple of this interval, s, at the interpolated state (0: only at the steps).
+  /// reduced-newton adaptive, full-implicit and full-trbdf2: besides every accepted step, the
+  /// observer is called at every multiple of this interval, s, at the interpolated state (0: only at the steps).
   double output_interval = 0.0;
   double relative_tolerance = 1e-7;  ///< `full` only
   double absolute_tolerance = 1e-9;  ///< `full` only

@@ -119,7 +119,7 @@ struct Scenario {
   /// integrate/simulate.hpp); > 0: the reduced integrators' fixed step, s, and the observation
   /// interval of `full` (with 0, reduced-lagged and full use integrate::kDefaultFixedStep)
   double dt_s = 0.0;
-  double tolerance = 1e-3;  ///< reduced-newton's adaptive step (dt_s = 0) and full-implicit: the local error tolerance
+  double tolerance = 1e-3;  ///< reduced-newton's adaptive step (dt_s = 0), full-implicit and full-trbdf2: the local error tolerance
   double full_relative_tolerance = 1e-7;
   double full_absolute_tolerance = 1e-9;
   std::optional<double> run_out_ft;
@@ -207,11 +207,11 @@ void visit_top_fields(Scenario& s, V&& v) {
   v.text(FieldDoc{"name", "", "a label, copied to the summary"}, s.name);
   v.text(FieldDoc{"description", "", "what the run is, copied to the summary"}, s.description);
   v.number(FieldDoc{"speed_mph", "mph", "running speed"}, s.speed_mph, 0.1, 150.0);
-  v.choice(FieldDoc{"integrator", "", "auto (reduced-newton with the approximate law, full-implicit with the profile law), reduced-newton (state reduction, Newton on the truck equations), reduced-lagged (SIMCAR's App. B.4.2 scheme), full (all 32 states, Dormand-Prince) or full-implicit (all 32 states, TR-BDF2 from tolerance)"},
+  v.choice(FieldDoc{"integrator", "", "auto (reduced-newton with the approximate law, full-implicit with the profile law), reduced-newton (state reduction, Newton on the truck equations), reduced-lagged (SIMCAR's App. B.4.2 scheme), full (all 32 states, Dormand-Prince), full-implicit (all 32 states, variable-order NDF from tolerance) or full-trbdf2 (all 32 states, TR-BDF2 from tolerance)"},
            s.integrator);
-  v.number(FieldDoc{"dt_s", "s", "0 (default): reduced-newton's adaptive step (TR-BDF2) from tolerance; else the fixed step of the reduced integrators (at least 1e-6 s) and the output interval of full (0: 0.0005 s for reduced-lagged and full); unused by full-implicit; auto with the profile law takes only 0"},
+  v.number(FieldDoc{"dt_s", "s", "0 (default): reduced-newton's adaptive step (TR-BDF2) from tolerance; else the fixed step of the reduced integrators (at least 1e-6 s) and the output interval of full (0: 0.0005 s for reduced-lagged and full); unused by full-implicit and full-trbdf2; auto with the profile law takes only 0"},
            s.dt_s, 0.0, 0.1);
-  v.number(FieldDoc{"tolerance", "", "reduced-newton with dt_s = 0, and full-implicit: the local error tolerance, relative to each state's running peak"},
+  v.number(FieldDoc{"tolerance", "", "reduced-newton with dt_s = 0, full-implicit and full-trbdf2: the local error tolerance, relative to each state's running peak"},
            s.tolerance, 1e-8, 0.1);
   v.number(FieldDoc{"full_relative_tolerance", "", "full only: relative tolerance of the adaptive step"},
            s.full_relative_tolerance, 1e-13, 1e-2);
