@@ -1,6 +1,6 @@
 // integrate/ndf.hpp: the variable-order NDF (full-implicit's method) on a system with a known
 // solution: 16 independent damped oscillators (q' = v, v' = -w^2 q - 2 zeta w v), states
-// interleaved as the vehicle's, slow light damped modes beside stiff overdamped ones.
+// interleaved as the vehicle's, slow lightly damped modes beside stiff critically damped ones.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -149,7 +149,7 @@ TEST_CASE("ndf: stiff modes do not limit the step", "[integrate][ndf]") {
   // stability takes the stiff modes' real eigenvalues (-1e4) at any step: only the start,
   // where they decay, costs steps
   CHECK(b.steps < a.steps + 200);
-  CHECK(stiff.jacobians < 20);  // linear: one Jacobian serves the whole run (only the first)
+  CHECK(stiff.jacobians == 1);  // linear: the first Jacobian is exact and serves the whole run
 }
 
 TEST_CASE("ndf: the interpolant ends at the step's end and follows the solution inside it", "[integrate][ndf]") {
@@ -158,12 +158,14 @@ TEST_CASE("ndf: the interpolant ends at the step's end and follows the solution 
   Ndf<Oscillators> ndf(sys, State::Constant(kFloor), 1e-5, 0.2);
   ndf.start(0.0, x0, 1e-3);
   double t = 0.0, worst = 0.0;
-  State peak = x0.cwiseAbs();
+  State peak = x0.cwiseAbs(), previous = x0;
   for (int i = 0; i < 200; ++i) {
-    while (!ndf.attempt(t)) {
-    }
+    while (!ndf.attempt(t)) REQUIRE(ndf.next_step() > 1e-10);
     const double h = ndf.last_step();
     CHECK((ndf.interpolate(1.0) - ndf.state()).cwiseAbs().maxCoeff() <= 1e-12);
+    // and starts at the step's start: the polynomial through the last k + 1 points
+    CHECK((ndf.interpolate(0.0) - previous).cwiseAbs().maxCoeff() <= 1e-9 * (x0.cwiseAbs().maxCoeff() + kFloor));
+    previous = ndf.state();
     for (double theta : {0.25, 0.5, 0.75}) {
       const State exact = sys.exact(x0, t + theta * h);
       peak = peak.cwiseMax(exact.cwiseAbs());

@@ -444,7 +444,7 @@ double largest_step(const Course& course, const Settings& s) {
 // If a stage does not converge with a fresh Jacobian the step is cut by 4; below kFallbackStep
 // the run takes kFallbackRun steps of the fixed-step scheme (run_adaptive). With `inertia`
 // every row is differential (the trucks' own inertia: the full model's equations): that is
-// `full-implicit`, the same method on the full 32-state ODE x' = f(x, u), whose Newton matrix
+// `full-trbdf2`, the same method on the full 32-state ODE x' = f(x, u), whose Newton matrix
 // is I - d h J_f and whose error is measured on all 32 states.
 class TrBdf2 {
  public:
@@ -591,7 +591,7 @@ class TrBdf2 {
   }
 
   // N by its 16 x 16 Schur complement on the velocities (integrate/newton_matrix.hpp: the
-  // 32 x 32 LU and its solves took a third of a full-implicit run)
+  // 32 x 32 LU and its solves took a third of a full-model run)
   void factor(double hd, bool inertia, RunStats& st) {
     if (have_lu_ && hd == n_.hd() && inertia == lu_inertia_) return;
     SchurNewtonMatrix::Velocities sigma;
@@ -739,7 +739,7 @@ std::vector<double> joint_times(const Course& c, double duration) {
 }
 
 // The error-controlled TR-BDF2 run: the reduced model (reduced-newton, dt = 0) or, with
-// `full_model`, the full 32-state model (full-implicit), whose Newton iteration always has a
+// `full_model`, the full 32-state model (full-trbdf2), whose Newton iteration always has a
 // solution for a small enough step (so no fold and no fixed-step fallback: below
 // kFullMinStep the run fails)
 RunStats run_adaptive(const model::Model& m, const Course& course, const Settings& s, double duration, const State& x0,
@@ -780,7 +780,7 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
         step *= 0.25;
       } else if (full_model) {
         fail(course, t,
-             "full-implicit: the stage's Newton iteration did not converge at a step of " +
+             "full-trbdf2: the stage's Newton iteration did not converge at a step of " +
                  detail::format_number(step) + " s");
       } else {
         fold = true;
@@ -911,7 +911,9 @@ RunStats run_full_implicit(const model::Model& m, const Course& course, const Se
     st.rejected_steps = ndf.counts().rejected;
   };
   while (t < duration * (1.0 - 1e-14)) {
-    ndf.set_step(std::min({ndf.next_step(), h_max, duration - t}));
+    double h = std::min(ndf.next_step(), h_max);
+    if (t + h > duration - 1e-9) h = duration - t;  // to the end, leaving no sliver after it
+    ndf.set_step(h);
     while (!ndf.attempt(t))
       if (ndf.next_step() < kMinStep) {
         counts();
@@ -921,7 +923,8 @@ RunStats run_full_implicit(const model::Model& m, const Course& course, const Se
       }
     ++st.steps;
     counts();
-    const double h = ndf.last_step(), t1 = t + h;
+    h = ndf.last_step();
+    const double t1 = t + h;
     if (s.output_interval > 0.0)
       for (; next_output * s.output_interval < t1 - 1e-12; ++next_output) {
         const double to = next_output * s.output_interval;

@@ -10,8 +10,9 @@
 /// interpolating polynomial on a grid of equal steps h. A step of order k solves
 ///     (1 - kappa_k) gamma_k (y - y_pred) + sum_(j=1..k) gamma_j D_j = h f(y)
 /// with y_pred = sum_(j=0..k) D_j, gamma_j = sum_(i=1..j) 1/i and Klopfenstein's kappa_k
-/// (-0.185, -1/9, -0.0823, -0.0415, 0: order 5 is BDF5), which have error constants smaller
-/// than the BDFs' at the same stability (A(alpha) 90, 90, 80, 66, 51 degrees). Its local error
+/// (-0.185, -1/9, -0.0823, -0.0415, 0: order 5 is BDF5): at orders 1 and 2 smaller error
+/// constants than the BDFs' at the same A-stability; at 3 and 4 smaller ones for a little less
+/// stability (A(alpha) 80 and 66 degrees against the BDFs' 86 and 73; order 5, 51). Its local error
 /// is (kappa_k gamma_k + 1/(k+1)) (y - y_pred). A change of step rescales the differences
 /// (D <- (R U)^T D, Shampine & Reichelt sec. 2); the step changes only after a rejection or
 /// after k + 1 equal steps, when the order k-1, k or k+1 that allows the longest next step is
@@ -24,12 +25,16 @@
 /// an update is estimated as eta times the update (Hairer & Wanner 1996, IV.8, eq. 8.10), eta
 /// from its contraction, or before a second update from the last solve's (raised to the power
 /// 0.8 at each use, so that a rate not measured for a while grows towards 1 and forces a
-/// second update that measures it); it stops when that is below `newton_tolerance` of the
+/// second update that measures it: RADAU5's rule, Hairer & Wanner IV.8, with no bound on the
+/// first update's size; TR-BDF2's stages, simulate.cpp, also ask that it be within the
+/// weights, which here took 1.13 times the evaluations on the sample run for the same error,
+/// 0.30 against 0.31 %); it stops when that is below `newton_tolerance` of the
 /// weights, abandons when it contracts by less than a factor 1 or would not get there in
 /// kNewtonMax updates. A solve that does not converge with a fresh Jacobian halves the step.
 ///
-/// Error: max over the states of |error_i| / w_i, w_i = tolerance (floor_i + running peak of
-/// |x_i|), the same weights and norm as the reduced model's TR-BDF2 (simulate.cpp).
+/// Error: max over the states of |error_i| / w_i, w_i = tolerance (floor_i + the running peak
+/// of |x_i|, or |x_i| of the predictor where larger), the weights and norm of the reduced
+/// model's TR-BDF2 (simulate.cpp); the order choice after a step uses the running peaks.
 ///
 /// `System` provides, for a state z at time t (the integrator evaluates only at the step's end
 /// time t + h, so a system caches its inputs by time):
@@ -202,8 +207,8 @@ class Ndf {
   static constexpr double kMinFactor = 0.2, kMaxFactor = 10.0;
   // The factorised Newton matrix I - c' J is kept while the step's c = h / alpha_k is within
   // this fraction of its c', each update then scaled by 2 / (1 + c / c') (CVODE's rule:
-  // Hindmarsh et al. 2005, ACM TOMS 31, 363-396, sec. 2.1; the scaling makes the iteration
-  // exact on the slowest modes)
+  // Hindmarsh et al. 2005, ACM TOMS 31, 363-396, sec. 2.1; the scaling balances the
+  // iteration's contraction between the slowest and the stiffest modes)
   static constexpr double kReuseBand = 0.3;
 
   static double norm(const State& e, const State& w) { return e.cwiseAbs().cwiseQuotient(w).maxCoeff(); }
