@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,28 +57,21 @@ std::string describe(const Verdict& v) {
   return out;
 }
 
-}  // namespace
+struct Variant {
+  const char* name;
+  double tolerance_factor, dt_s;
+};
 
-TEST_CASE("report runs: every verdict and derailment place is the same at the default tolerance and at a tenth of it",
-          "[report][convergence]") {
-  // the default is the adaptive step (tolerance 1e-3); SIMCAR_FULL_CONVERGENCE=1 also runs the
-  // fixed steps of 0.5 and 0.25 ms (docs/testing.md). A tolerance of 1e-5, or a fixed step of
-  // 0.1 ms, is not a reference here: there the reduced model's folds end edge runs (T/32 and
-  // T/33 at 1e-5; T/33 and x/6 at 0.1 ms; docs/reproduction.md).
-  const bool full = std::getenv("SIMCAR_FULL_CONVERGENCE") != nullptr;
+// every report run at each variant of its step (`integrator`: the study's own, or this one),
+// each verdict against the first variant's
+void check_verdicts_converge(const std::vector<Variant>& variants,
+                             std::optional<integrate::Integrator> integrator = std::nullopt) {
   const simcar::Study study = simcar::load_study(kStudy);
   const auto scenario_of = [&](std::size_t i) {
-    return simcar::study_scenario(kStudyDir, study.runs[i].scenario_path, study.runs[i].set);
+    simcar::Scenario s = simcar::study_scenario(kStudyDir, study.runs[i].scenario_path, study.runs[i].set);
+    if (integrator) s.integrator = *integrator;
+    return s;
   };
-  struct Variant {
-    const char* name;
-    double tolerance_factor, dt_s;
-  };
-  std::vector<Variant> variants{{"default", 1.0, 0.0}, {"tolerance x 0.1", 0.1, 0.0}};
-  if (full) {
-    variants.push_back({"fixed 0.5 ms", 1.0, 0.0005});
-    variants.push_back({"fixed 0.25 ms", 1.0, 0.00025});
-  }
   const int n = static_cast<int>(study.runs.size());
   for (std::size_t i = 0; i < study.runs.size(); ++i) REQUIRE(scenario_of(i).dt_s == 0.0);  // the default step
   std::vector<std::vector<Verdict>> verdicts(variants.size(), std::vector<Verdict>(study.runs.size()));
@@ -106,8 +100,33 @@ TEST_CASE("report runs: every verdict and derailment place is the same at the de
         }
       ++checked;
     }
-  std::printf("verdict convergence: %d runs compared at %zu settings; %d marginal verdicts (within the resolution of "
-              "their threshold)\n",
-              n, variants.size(), marginal);
+  std::printf("verdict convergence%s: %d runs compared at %zu settings; %d marginal verdicts (within the resolution "
+              "of their threshold)\n",
+              integrator ? (std::string(" (") + integrate::to_string(*integrator) + ")").c_str() : "", n,
+              variants.size(), marginal);
   CHECK(checked == n * static_cast<int>(variants.size() - 1));
+}
+
+}  // namespace
+
+TEST_CASE("report runs: every verdict and derailment place is the same at the default tolerance and at a tenth of it",
+          "[report][convergence]") {
+  // the default is the adaptive step (tolerance 1e-3); SIMCAR_FULL_CONVERGENCE=1 also runs the
+  // fixed steps of 0.5 and 0.25 ms (docs/testing.md). A tolerance of 1e-5, or a fixed step of
+  // 0.1 ms, is not a reference here: there the reduced model's folds end edge runs (T/32 and
+  // T/33 at 1e-5; T/33 and x/6 at 0.1 ms; docs/reproduction.md).
+  std::vector<Variant> variants{{"default", 1.0, 0.0}, {"tolerance x 0.1", 0.1, 0.0}};
+  if (std::getenv("SIMCAR_FULL_CONVERGENCE") != nullptr) {
+    variants.push_back({"fixed 0.5 ms", 1.0, 0.0005});
+    variants.push_back({"fixed 0.25 ms", 1.0, 0.00025});
+  }
+  check_verdicts_converge(variants);
+}
+
+TEST_CASE("report runs on the full model: every verdict is the same with full-implicit at the default tolerance and "
+          "at a tenth of it",
+          "[report][convergence]") {
+  // the full model (truck masses) by its default integrator, the NDF (measured: all 980 crossed
+  // flags of the 140 runs the same at 1e-3 and 1e-4, as with full-trbdf2)
+  check_verdicts_converge({{"default", 1.0, 0.0}, {"tolerance x 0.1", 0.1, 0.0}}, integrate::Integrator::full_implicit);
 }
