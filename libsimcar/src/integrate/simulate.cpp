@@ -5,7 +5,6 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <algorithm>
-#include <array>
 #include <memory>
 #include <cmath>
 #include <limits>
@@ -721,6 +720,17 @@ class TrBdf2 {
   bool have_lu_ = false, lu_inertia_ = false;
 };
 
+// the output rows (multiples of `interval`, counted by next_output) inside the step from t of
+// length h, each at the step's interpolant `at(theta)`, theta in (0, 1)
+template <class Interpolant>
+void emit_rows_in_step(Emitter& emit, double interval, double t, double h, long& next_output, const Interpolant& at) {
+  if (interval <= 0.0) return;
+  for (; next_output * interval < t + h - 1e-12; ++next_output) {
+    const double to = next_output * interval;
+    if (to > t) emit(to, at((to - t) / h));
+  }
+}
+
 // the times at which an axle passes a rail joint, in (0, duration)
 std::vector<double> joint_times(const Course& c, double duration) {
   std::vector<double> out;
@@ -819,13 +829,8 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
     }
     ++st.steps;
     const double t1 = t + step;
-    // the output times inside the step, at the interpolated state
-    if (s.output_interval > 0.0)
-      for (; next_output * s.output_interval < t1 - 1e-12; ++next_output) {
-        const double to = next_output * s.output_interval;
-        if (to <= t) continue;
-        emit(to, stepper.interpolate((to - t) / step));
-      }
+    emit_rows_in_step(emit, s.output_interval, t, step, next_output,
+                      [&](double theta) { return stepper.interpolate(theta); });
     t = t1;
     emit(t, stepper.state(), stepper.end_inputs(), stepper.data());
     // the next step from the error estimate; no growth straight after a rejection; a step
@@ -925,11 +930,7 @@ RunStats run_full_implicit(const model::Model& m, const Course& course, const Se
     counts();
     h = ndf.last_step();
     const double t1 = t + h;
-    if (s.output_interval > 0.0)
-      for (; next_output * s.output_interval < t1 - 1e-12; ++next_output) {
-        const double to = next_output * s.output_interval;
-        if (to > t) emit(to, ndf.interpolate((to - t) / h));
-      }
+    emit_rows_in_step(emit, s.output_interval, t, h, next_output, [&](double theta) { return ndf.interpolate(theta); });
     t = t1;
     sys.at(t);
     model::evaluate(m, ndf.state(), sys.u, sys.d);

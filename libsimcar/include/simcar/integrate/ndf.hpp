@@ -62,7 +62,7 @@ class Ndf {
 
   /// Counts since construction.
   struct Counts {
-    long factorizations = 0, rejected = 0, newton_failures = 0;
+    long factorizations = 0, rejected = 0;
     std::array<long, kMaxOrder + 1> accepted_by_order{};  ///< [k]: steps accepted at order k
   };
 
@@ -109,7 +109,6 @@ class Ndf {
   }
 
   const State& state() const { return D_[0]; }
-  int order() const { return order_; }
   /// The step the next attempt() takes.
   double next_step() const { return h_; }
   /// The step the last accepted attempt() took.
@@ -149,7 +148,6 @@ class Ndf {
       have_lu_ = false;
     }
     if (!converged) {
-      ++counts_.newton_failures;
       ++counts_.rejected;
       set_step(0.5 * h_);
       return false;
