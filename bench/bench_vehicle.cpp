@@ -154,6 +154,23 @@ void BM_ModelEvaluate(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelEvaluate);
 
+// the analytic Jacobian (model::jacobian: an evaluation, the elements' slopes, 24 calls of the
+// wheel/rail law, the chain rule through the connections) at the same recorded states
+void BM_ModelJacobian(benchmark::State& state) {
+  const simcar::Prepared p(sample());
+  const Recorded& r = recorded();
+  model::Data d;
+  model::StateMatrix J;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    model::jacobian(p.model, r.x[i], r.u[i], d, J);
+    benchmark::DoNotOptimize(J.data());
+    i = (i + 1) % r.x.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ModelJacobian);
+
 // one step: a window of 20 steps of the integrator from a recorded state, per iteration
 void BM_IntegratorStep(benchmark::State& state, const char* integrator) {
   const simcar::Scenario s = at_matched(sample(), integrator);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "simcar/core/error.hpp"
@@ -240,13 +241,35 @@ void evaluate(const Model& m, const State& x, const InputVector& u, Data& d) {
   d.acceleration = Q.cwiseQuotient(m.mass);
 }
 
+namespace {
+
+// a set of the 32 state columns, bit j for column j
+using Columns = std::uint32_t;
+
+// the columns a connection's coordinate (and its rate) depends on: C_c's displacements and rates
+Columns connection_columns(const Model& m, int c) {
+  Columns out = 0;
+  const SparseRow& r = m.geometry_rows[c];
+  for (int t = 0; t < r.size; ++t) out |= Columns{3} << (2 * r.terms[t].index);
+  return out;
+}
+
+}  // namespace
+
 void jacobian(const Model& m, const State& x, const InputVector& u, Data& d, StateMatrix& J, double fd_step) {
   evaluate(m, x, u, d);
   const VehicleParams& vp = m.vehicle;
   const suspension::Elements& el = m.elements;
   // G = d f / d x: each connection force's gradient over the 32 states. l_c = C_c q + ..., so
   // d l_c / d x has C_c on the displacement columns and d l'_c / d x the same on the rates'.
+  // Only the columns a row can depend on (`cols`) are formed and used: every other entry of
+  // G is zero, so skipping it leaves each sum as it was, to the bit.
   Eigen::Matrix<double, kConnections, kStates> G = Eigen::Matrix<double, kConnections, kStates>::Zero();
+  std::array<Columns, kConnections> cols{};
+  for (int c = 0; c < kConnections; ++c) cols[c] = connection_columns(m, c);
+  const auto each = [](Columns set, auto&& f) {
+    for (; set != 0; set &= set - 1) f(__builtin_ctz(set));
+  };
   const auto add = [&](int row, int c, double position_slope, double rate_slope) {
     const SparseRow& r = m.geometry_rows[c];
     for (int t = 0; t < r.size; ++t) {
@@ -271,13 +294,20 @@ void jacobian(const Model& m, const State& x, const InputVector& u, Data& d, Sta
   // App. B.2.6: the wheel loads' gradients through the truck balance
   const double two_b = 2.0 * vp.half_contact_distance, hsg = vp.bolster_height, wsg = vp.spring_group_semi_spacing;
   std::array<StateRow, 2> load_left, load_right;
+  std::array<Columns, 2> load_cols{};
   for (int t = 0; t < 2; ++t) {
-    const StateRow fzr = G.row(truck_connection(t, c_vertical_right));
-    const StateRow fzl = G.row(truck_connection(t, c_vertical_left));
-    const StateRow sum = -0.5 * (fzl + fzr);
-    const StateRow diff = (hsg * G.row(truck_connection(t, c_lateral)) + wsg * (fzr - fzl)) / two_b;
-    load_left[t] = 0.5 * (sum + diff);
-    load_right[t] = 0.5 * (sum - diff);
+    const int vr = truck_connection(t, c_vertical_right), vl = truck_connection(t, c_vertical_left),
+              lat = truck_connection(t, c_lateral);
+    load_cols[t] = cols[vr] | cols[vl] | cols[lat];
+    load_left[t].setZero();
+    load_right[t].setZero();
+    each(load_cols[t], [&](int j) {
+      const double fzr = G(vr, j), fzl = G(vl, j);
+      const double sum = -0.5 * (fzl + fzr);
+      const double diff = (hsg * G(lat, j) + wsg * (fzr - fzl)) / two_b;
+      load_left[t][j] = 0.5 * (sum + diff);
+      load_right[t][j] = 0.5 * (sum - diff);
+    });
   }
   // §3.3: each axle's wheel/rail forces, differenced in their six arguments
   for (int i = 0; i < 4; ++i) {
@@ -303,25 +333,31 @@ void jacobian(const Model& m, const State& x, const InputVector& u, Data& d, Sta
       df[a] = (p.net_force() - f0) / h;
       dm[a] = (p.yaw_moment - m0) / h;
     }
+    const Columns axle = cols[cy] | cols[cp] | load_cols[t];
     add(cy, cy, df[0], df[2]);
     add(cy, cp, df[1], df[3]);
-    G.row(cy) += df[4] * load_left[t] + df[5] * load_right[t];
+    each(load_cols[t], [&](int j) { G(cy, j) += df[4] * load_left[t][j] + df[5] * load_right[t][j]; });
     add(cp, cy, dm[0], dm[2]);
     add(cp, cp, dm[1], dm[3]);
-    G.row(cp) += dm[4] * load_left[t] + dm[5] * load_right[t];
+    each(load_cols[t], [&](int j) { G(cp, j) += dm[4] * load_left[t][j] + dm[5] * load_right[t][j]; });
+    cols[cy] = cols[cp] = axle;
   }
   // x' = (q', M^-1 Q), Q = Q_lin(q, u) - C^T f
   J.setZero();
+  std::array<Columns, kDof> row_cols{};
   for (int k = 0; k < kDof; ++k) {
     J(2 * k, 2 * k + 1) = 1.0;
     J(2 * k + 1, 2 * k) = m.external_stiffness[k];
+    row_cols[k] = Columns{1} << (2 * k);
   }
   for (int c = 0; c < kConnections; ++c)
     for (int t = 0; t < m.geometry_rows[c].size; ++t) {
       const auto& term = m.geometry_rows[c].terms[t];
-      J.row(2 * term.index + 1) -= term.coefficient * G.row(c);
+      const int r = 2 * term.index + 1;
+      each(cols[c], [&](int j) { J(r, j) -= term.coefficient * G(c, j); });
+      row_cols[term.index] |= cols[c];
     }
-  for (int k = 0; k < kDof; ++k) J.row(2 * k + 1) /= m.mass[k];
+  for (int k = 0; k < kDof; ++k) each(row_cols[k], [&](int j) { J(2 * k + 1, j) /= m.mass[k]; });
 }
 
 }  // namespace simcar::model
