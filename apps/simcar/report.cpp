@@ -97,7 +97,11 @@ std::optional<std::pair<std::vector<double>, std::vector<double>>> joints_ft(con
 std::optional<std::string> read_trace(const fs::path& csv, const Scenario* scenario) {
   std::ifstream in(csv, std::ios::binary | std::ios::ate);
   if (!in) return std::nullopt;
-  std::string text(static_cast<std::size_t>(in.tellg()), '\0');  // the file in one read (a run's is 2 MB)
+  // the file in one read (a run's is 2 MB), into a buffer each thread keeps for its next run: a
+  // fresh one per run was zero-filled and faulted in page by page (the report study's page:
+  // 0.69-0.76 s wall and 0.24-0.30 s system time with it, 0.66-0.67 s and 0.16-0.20 s without)
+  thread_local std::string text;
+  text.resize(static_cast<std::size_t>(in.tellg()));
   in.seekg(0);
   if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) return std::nullopt;
   const std::size_t header_end = std::min(text.find('\n'), text.size());

@@ -245,6 +245,18 @@ namespace {
 
 // a set of the 32 state columns, bit j for column j
 using Columns = std::uint32_t;
+static_assert(kStates <= 32, "model::jacobian's column sets hold 32 states");
+
+// the lowest column of a nonempty set
+inline int lowest(Columns set) {
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_ctz(set);
+#else
+  int j = 0;
+  while (!((set >> j) & 1u)) ++j;
+  return j;
+#endif
+}
 
 // the columns a connection's coordinate (and its rate) depends on: C_c's displacements and rates
 Columns connection_columns(const Model& m, int c) {
@@ -263,12 +275,13 @@ void jacobian(const Model& m, const State& x, const InputVector& u, Data& d, Sta
   // G = d f / d x: each connection force's gradient over the 32 states. l_c = C_c q + ..., so
   // d l_c / d x has C_c on the displacement columns and d l'_c / d x the same on the rates'.
   // Only the columns a row can depend on (`cols`) are formed and used: every other entry of
-  // G is zero, so skipping it leaves each sum as it was, to the bit.
+  // G is zero, so skipping it leaves each sum as it was, to the bit (with finite slopes; a
+  // non-finite one makes the row non-finite either way).
   Eigen::Matrix<double, kConnections, kStates> G = Eigen::Matrix<double, kConnections, kStates>::Zero();
   std::array<Columns, kConnections> cols{};
   for (int c = 0; c < kConnections; ++c) cols[c] = connection_columns(m, c);
   const auto each = [](Columns set, auto&& f) {
-    for (; set != 0; set &= set - 1) f(__builtin_ctz(set));
+    for (; set != 0; set &= set - 1) f(lowest(set));
   };
   const auto add = [&](int row, int c, double position_slope, double rate_slope) {
     const SparseRow& r = m.geometry_rows[c];
