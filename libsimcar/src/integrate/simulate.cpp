@@ -859,13 +859,11 @@ struct FullSystem {
   double fd_step;
   model::Data d{};
   double time = std::numeric_limits<double>::quiet_NaN();
-  track::Inputs in{};
   InputVector u = InputVector::Zero();
 
   void at(double t) {
     if (t == time) return;
-    in = course.inputs(t);
-    u = input_vector(in);
+    u = input_vector(course.inputs(t));
     time = t;
   }
   void rates(double t, const State& z, State& f) {
@@ -905,9 +903,7 @@ RunStats run_full_implicit(const model::Model& m, const Course& course, const Se
   Ndf<FullSystem> ndf(sys, error_floors(), s.tolerance, s.newton.ndf_tolerance, kFullImplicitMaxOrder);
   const double h_max = largest_step(course, s);
   ndf.start(0.0, x0, std::min(1e-3, h_max));
-  sys.at(0.0);
-  model::evaluate(m, x0, sys.u, sys.d);
-  emit(0.0, x0, sys.in, sys.d);
+  emit(0.0, x0);
   double t = 0.0;
   long next_output = 1;
   // the stepper's counts, into st before anything that may end the run (a derailment, a failure)
@@ -932,10 +928,8 @@ RunStats run_full_implicit(const model::Model& m, const Course& course, const Se
     const double t1 = t + h;
     emit_rows_in_step(emit, s.output_interval, t, h, next_output, [&](double theta) { return ndf.interpolate(theta); });
     t = t1;
-    sys.at(t);
-    model::evaluate(m, ndf.state(), sys.u, sys.d);
+    emit(t, ndf.state());  // the model evaluated at the step's end (Newton's last update was not)
     ++st.evaluations;
-    emit(t, ndf.state(), sys.in, sys.d);
   }
   st.simulated_time = t;
   return st;
