@@ -260,9 +260,9 @@ TEST_CASE("a limit probe that fails after its measure was crossed counts as cros
   } catch (const simcar::RunFailed& f) {  // what the run saw before it failed
     CHECK(std::string(f.what()).find("diverged") != std::string::npos);
     CHECK(
-        f.partial.measures[static_cast<std::size_t>(simcar::measure_index("wheel_drop_with_rail_deflection"))].crossed);
-    CHECK_FALSE(f.partial.measures[static_cast<std::size_t>(simcar::measure_index("roll_exceeds_5deg"))].crossed);
-    CHECK(f.partial.peak(simcar::output::Channel::axle1_left_lateral_force_lbf).max > 0.0);
+        f.partial().measures[static_cast<std::size_t>(simcar::measure_index("wheel_drop_with_rail_deflection"))].crossed);
+    CHECK_FALSE(f.partial().measures[static_cast<std::size_t>(simcar::measure_index("roll_exceeds_5deg"))].crossed);
+    CHECK(f.partial().peak(simcar::output::Channel::axle1_left_lateral_force_lbf).max > 0.0);
   }
   simcar::LimitSearch s;
   s.vary = "dt_s";

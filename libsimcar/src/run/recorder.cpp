@@ -57,7 +57,7 @@ Recorder::Recorder(const model::Model& m, const WheelRailParams& wheel_rail, con
 void Recorder::observe(const integrate::Sample& s) {
   output::compute_channels(m_, s, channels_);
   // a sample with a channel not finite ends the run before anything sees it: what the steps
-  // before it saw stays whole (RunFailed::partial)
+  // before it saw stays whole (RunFailed::partial())
   const auto& table = output::channel_table();
   for (int k = 0; k < output::kChannels; ++k)
     if (!std::isfinite(channels_[static_cast<std::size_t>(k)]))

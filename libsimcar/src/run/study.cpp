@@ -321,8 +321,8 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir,
     try {
       r = run_scenario(s, options);
     } catch (const RunFailed& f) {  // crossed before it failed: crossed; otherwise the search fails
-      if (!f.partial.measures[static_cast<std::size_t>(mi)].crossed) throw;
-      r = f.partial;
+      if (!f.partial().measures[static_cast<std::size_t>(mi)].crossed) throw;
+      r = f.partial();
       failure = f.what();
     }
     const output::Measure& m = r.measures[static_cast<std::size_t>(mi)];

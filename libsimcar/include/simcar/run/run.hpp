@@ -5,6 +5,8 @@
 /// measures, and writes DIR/timeseries.csv and DIR/summary.json. Each file is written to a
 /// temporary name and renamed when complete: a failed run leaves no partial result.
 
+#include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,15 +77,24 @@ struct RunResult : RunSummary {
   model::State final_state = model::State::Zero();  ///< the state at the end of the run
 };
 
-/// A run that failed numerically part way: `partial` holds what the run saw up to the failure
+/// A run that failed numerically part way: partial() holds what the run saw up to the failure
 /// (its peaks and measures over the steps before it; nothing was written). A measure crossed
 /// before the failure stays crossed, whatever the failure: find_limit counts such a probe as
-/// crossed, and says so.
+/// crossed, and says so. The result is kept on the heap, not in the exception object: the
+/// runtime allocates that with 16-byte alignment only, and RunResult's Eigen state needs 32 or
+/// 64 bytes where the library is built for AVX or AVX-512 (-march=native), which crashed the
+/// first throw. (The heap's copy also makes copying the exception cheap and unable to throw.)
 class RunFailed : public NumericalError {
  public:
-  RunFailed(const std::string& what, RunResult seen) : NumericalError(what), partial(std::move(seen)) {}
-  RunResult partial;
+  RunFailed(const std::string& what, RunResult seen)
+      : NumericalError(what), partial_(std::make_shared<const RunResult>(std::move(seen))) {}
+  const RunResult& partial() const { return *partial_; }
+
+ private:
+  std::shared_ptr<const RunResult> partial_;
 };
+static_assert(alignof(RunFailed) <= alignof(std::max_align_t),
+              "an exception object is allocated at the runtime's fundamental alignment only");
 
 /// Runs in stages: prepare (the car, the track, the model), the start state (steady curving,
 /// §5.2.1, or a continuation), integrate with a Recorder seeing every step, then write both
