@@ -64,6 +64,15 @@ target_include_directories(simcar PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Fixed-size Eigen objects sit in the library's public structs (model::State in RunResult and
+# RunOptions, the samples an observer sees), and Eigen aligns them to the widest vectors the
+# compiler may use: 16 bytes for SSE2 and NEON, 32 with AVX, 64 with AVX-512. A program built
+# with -mavx2 or -march=native against a library built without would lay every such struct out
+# differently (its observer crashed, or was never called, and RunResult::final_state came back as
+# garbage: the packaging test's AVX2 consumer). So the alignment is pinned to 16 bytes for the
+# library and for everything that links simcar::simcar: Eigen's own choice for the default
+# x86-64 and ARM builds, whose code is unchanged. simcar/model/state.hpp refuses any other value.
+target_compile_definitions(simcar PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 set_target_properties(simcar PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME simcar)
 target_compile_definitions(simcar PRIVATE SIMCAR_VERSION_STRING="${PROJECT_VERSION}")
 target_include_directories(simcar PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
