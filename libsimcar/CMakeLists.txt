@@ -4,6 +4,23 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp" @ONLY)
+# Fixed-size Eigen objects sit in the library's public structs (model::State in RunResult and
+# RunOptions, the samples an observer sees), and Eigen aligns them to the widest vectors the
+# compiler may use: 16 bytes for SSE2 and NEON, 32 with AVX, 64 with AVX-512. A program built
+# with -mavx2 or -march=native against a library built without would lay every such struct out
+# differently (its observer crashed, or was never called, and RunResult::final_state came back as
+# garbage: the packaging test's AVX2 consumer). So the alignment is pinned for the library and
+# for everything that links simcar::simcar: 16 bytes by default, Eigen's own choice for the
+# default x86-64 and ARM builds, whose code it leaves unchanged. A program that also links other
+# Eigen-based libraries built for AVX can build simcar with their flags and alignment instead
+# (e.g. -DCMAKE_CXX_FLAGS=-mavx2 -DSIMCAR_EIGEN_STATIC_ALIGN=32). simcar/build_config.hpp
+# records the value; simcar/model/state.hpp refuses a program that sees another.
+set(SIMCAR_EIGEN_STATIC_ALIGN 16 CACHE STRING
+    "alignment (bytes: 0, 16, 32 or 64) of fixed-size Eigen objects in simcar's structs, for the library and its users")
+if(NOT SIMCAR_EIGEN_STATIC_ALIGN MATCHES "^(0|16|32|64)$")
+  message(FATAL_ERROR "SIMCAR_EIGEN_STATIC_ALIGN is '${SIMCAR_EIGEN_STATIC_ALIGN}': give 0, 16, 32 or 64 (bytes)")
+endif()
+configure_file(src/build_config.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/build_config.hpp" @ONLY)
 # the shipped wheel and rail profiles compiled in (contact/profile.hpp, shipped_profile)
 set(simcar_profile_dir "${PROJECT_SOURCE_DIR}/examples/profiles")
 foreach(pair "WHEEL_AAR1B_NEW;wheel-aar1b-new" "WHEEL_AAR1B_WORN;wheel-aar1b-worn" "RAIL_132RE;rail-132re"
@@ -64,15 +81,8 @@ target_include_directories(simcar PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# Fixed-size Eigen objects sit in the library's public structs (model::State in RunResult and
-# RunOptions, the samples an observer sees), and Eigen aligns them to the widest vectors the
-# compiler may use: 16 bytes for SSE2 and NEON, 32 with AVX, 64 with AVX-512. A program built
-# with -mavx2 or -march=native against a library built without would lay every such struct out
-# differently (its observer crashed, or was never called, and RunResult::final_state came back as
-# garbage: the packaging test's AVX2 consumer). So the alignment is pinned to 16 bytes for the
-# library and for everything that links simcar::simcar: Eigen's own choice for the default
-# x86-64 and ARM builds, whose code is unchanged. simcar/model/state.hpp refuses any other value.
-target_compile_definitions(simcar PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+# the pinned alignment of fixed-size Eigen objects (SIMCAR_EIGEN_STATIC_ALIGN, above)
+target_compile_definitions(simcar PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=${SIMCAR_EIGEN_STATIC_ALIGN})
 set_target_properties(simcar PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME simcar)
 target_compile_definitions(simcar PRIVATE SIMCAR_VERSION_STRING="${PROJECT_VERSION}")
 target_include_directories(simcar PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
@@ -113,7 +123,7 @@ install(TARGETS simcar EXPORT simcarTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/simcar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/version.hpp"
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/simcar)
+  "${CMAKE_CURRENT_BINARY_DIR}/include/simcar/build_config.hpp" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/simcar)
 set(SIMCAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/simcar)
 install(EXPORT simcarTargets NAMESPACE simcar:: DESTINATION ${SIMCAR_CMAKE_DIR})
 configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/simcarConfig.cmake.in"
