@@ -81,8 +81,12 @@ target_include_directories(simcar PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# the pinned alignment of fixed-size Eigen objects (SIMCAR_EIGEN_STATIC_ALIGN, above)
-target_compile_definitions(simcar PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=${SIMCAR_EIGEN_STATIC_ALIGN})
+# the pinned alignment of fixed-size Eigen objects (SIMCAR_EIGEN_STATIC_ALIGN, above), and of
+# Eigen's heap blocks with it: Eigen's inline allocation functions take another path above 16
+# bytes (their own aligned blocks instead of malloc's), and a program and the library must not
+# mix the two where the linker keeps one copy of each (an unoptimised build)
+target_compile_definitions(simcar PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=${SIMCAR_EIGEN_STATIC_ALIGN}
+                                         EIGEN_MAX_ALIGN_BYTES=${SIMCAR_EIGEN_STATIC_ALIGN})
 set_target_properties(simcar PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME simcar)
 target_compile_definitions(simcar PRIVATE SIMCAR_VERSION_STRING="${PROJECT_VERSION}")
 target_include_directories(simcar PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")

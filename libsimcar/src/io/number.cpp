@@ -79,8 +79,9 @@ constexpr std::uint32_t kPow10i[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 1
 // n < 10^8 as its 8 decimal digits in ASCII, the most significant in the lowest byte (the
 // first in memory on a little-endian machine), computed in a register: 4 + 4 digits, then
 // 2 + 2 of each half (x 10486 >> 20 is / 100 below 10^4), then 1 + 1 (x 103 >> 10 is / 10
-// below 100). Digits stored one by one and read back as a word stall the load (the store
-// cannot forward): this is what makes the <= 8-digit path about 1.6 times faster.
+// below 100). Digits stored one by one and read back a character at a time cost more: the
+// whole conversion took 22.8 ns a number before and 14.1 after in a scratch loop over a report
+// run's channels, 29.8 and 22.6 ns in BM_TimeseriesNumber (docs/performance.md).
 std::uint64_t eight_digits(std::uint32_t n) {
   const std::uint64_t merged = (n / 10000) | (static_cast<std::uint64_t>(n % 10000) << 32);
   const std::uint64_t top = ((merged * 10486) >> 20) & ((0x7Full << 32) | 0x7Full);
@@ -93,8 +94,8 @@ std::uint64_t eight_digits(std::uint32_t n) {
 void put8(char* p, std::uint64_t w) { std::memcpy(p, &w, 8); }
 
 // place_digits for `digits` <= 8 from their word w (eight_digits of m 10^(8 - digits): the
-// digits left-aligned, '0' after them). Whole words are written past the end (at most
-// 19 characters from p in all), the end returned is that of the text.
+// digits left-aligned, '0' after them). Whole words are written past the end (at most 16
+// characters from p in all), the end returned is that of the text.
 char* place_digits8(char* p, std::uint64_t w, int x, int digits) {
   // n: the digits before w's trailing '0's, from the highest byte of w that is not '0' (its
   // first digit is not)

@@ -82,8 +82,9 @@ struct RunResult : RunSummary {
 /// before the failure stays crossed, whatever the failure: find_limit counts such a probe as
 /// crossed, and says so. The result is kept on the heap, not in the exception object: the
 /// runtime allocates that with 16-byte alignment only, and RunResult's Eigen state needs 32 or
-/// 64 bytes where the library is built for AVX or AVX-512 (-march=native), which crashed the
-/// first throw. (The heap's copy also makes copying the exception cheap and unable to throw.)
+/// 64 bytes where its alignment follows AVX or AVX-512 (-march=native with Eigen's own choice,
+/// or SIMCAR_EIGEN_STATIC_ALIGN 32 or 64), which crashed the first throw. (The heap's copy also
+/// makes copying the exception cheap and unable to throw.)
 class RunFailed : public NumericalError {
  public:
   RunFailed(const std::string& what, RunResult seen)
