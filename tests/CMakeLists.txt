@@ -138,6 +138,23 @@ if(TARGET doc)
   set_tests_properties(doc.doxygen PROPERTIES TIMEOUT 120)
 endif()
 
+# a program compiled for AVX2 without the Eigen alignment simcar::simcar passes on (Eigen would
+# align its fixed-size objects to 32 bytes) is refused by the headers' #error, naming the macro:
+# compiled only, so any x86-64 machine runs it
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # found for libsimcar; its target is that folder's
+  get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(mismatch_includes "")
+  foreach(dir ${PROJECT_SOURCE_DIR}/libsimcar/include ${PROJECT_BINARY_DIR}/libsimcar/include ${eigen_includes})
+    list(APPEND mismatch_includes "-I${dir}")
+  endforeach()
+  add_test(NAME packaging.alignment_mismatch_refused
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -mavx2 -fsyntax-only ${mismatch_includes}
+            ${CMAKE_CURRENT_SOURCE_DIR}/packaging/mismatch/uses_state.cpp)
+  set_tests_properties(packaging.alignment_mismatch_refused PROPERTIES
+    PASS_REGULAR_EXPRESSION "simcar: define EIGEN_MAX_STATIC_ALIGN_BYTES")
+endif()
+
 # the packaging test: install into a temporary prefix and build an outside project against it,
 # with the installed copy of examples/run_scenario.cpp run on an installed example scenario
 add_test(NAME packaging.find_package
