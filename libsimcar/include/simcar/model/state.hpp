@@ -15,7 +15,7 @@
 // The library's structs hold fixed-size Eigen objects, whose alignment (and with it every such
 // struct's layout) Eigen takes from the instruction set unless told: the library pins it
 // (SIMCAR_EIGEN_STATIC_ALIGN_BYTES, 16 by default) and the simcar::simcar target passes it on
-// as EIGEN_MAX_STATIC_ALIGN_BYTES. A program compiled without it for AVX or AVX-512
+// as EIGEN_MAX_STATIC_ALIGN_BYTES (and EIGEN_MAX_ALIGN_BYTES). A program compiled without it for AVX or AVX-512
 // (-march=native) would silently disagree with the library on where each member lies.
 #if EIGEN_MAX_STATIC_ALIGN_BYTES != SIMCAR_EIGEN_STATIC_ALIGN_BYTES
 #error "simcar: define EIGEN_MAX_STATIC_ALIGN_BYTES as SIMCAR_EIGEN_STATIC_ALIGN_BYTES (simcar/build_config.hpp) before any Eigen header, as the simcar::simcar CMake target does: the library's structs hold fixed-size Eigen objects aligned so, and with another alignment they change layout"
