@@ -31,57 +31,15 @@ bool scaled(double a, int k, double& y) {
   return true;
 }
 
-// the digits of m (`digits` of them) at p in %g's fixed form (-4 <= x < digits) or as
-// the mantissa of its exponential form, trailing zeros dropped; returns the end
-char* place_digits(char* p, std::uint64_t m, int x, int digits) {
-  char d[16];  // the digits, most significant first
-  int left = digits;
-  for (; left >= 2; left -= 2) {  // two digits a division
-    const auto r = static_cast<unsigned>(m % 100);
-    m /= 100;
-    d[left - 1] = kPairs[2 * r + 1];
-    d[left - 2] = kPairs[2 * r];
-  }
-  if (left == 1) d[0] = static_cast<char>('0' + m);
-  int n = digits;  // significant digits left after dropping trailing zeros
-  while (n > 1 && d[n - 1] == '0') --n;
-  if (x >= -4 && x < digits) {  // fixed
-    if (x >= 0) {
-      for (int i = 0; i <= x; ++i) *p++ = i < n ? d[i] : '0';
-      if (n > x + 1) {
-        *p++ = '.';
-        for (int i = x + 1; i < n; ++i) *p++ = d[i];
-      }
-    } else {
-      *p++ = '0';
-      *p++ = '.';
-      for (int i = 0; i < -x - 1; ++i) *p++ = '0';
-      for (int i = 0; i < n; ++i) *p++ = d[i];
-    }
-    return p;
-  }
-  *p++ = d[0];  // exponential
-  if (n > 1) {
-    *p++ = '.';
-    for (int i = 1; i < n; ++i) *p++ = d[i];
-  }
-  return p;
-}
+// 10^k, k = 0..8, as integers
+constexpr std::uint64_t kPow10i[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
 
-#if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-constexpr bool kLittleEndian = true;
-#else
-constexpr bool kLittleEndian = false;  // place_digits8's words are in little-endian byte order
-#endif
-
-constexpr std::uint32_t kPow10i[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
-
-// n < 10^8 as its 8 decimal digits in ASCII, the most significant in the lowest byte (the
-// first in memory on a little-endian machine), computed in a register: 4 + 4 digits, then
-// 2 + 2 of each half (x 10486 >> 20 is / 100 below 10^4), then 1 + 1 (x 103 >> 10 is / 10
-// below 100). Digits stored one by one and read back a character at a time cost more: the
-// whole conversion took 22.8 ns a number before and 14.1 after in a scratch loop over a report
-// run's channels, 29.8 and 22.6 ns in BM_TimeseriesNumber (docs/performance.md).
+// n < 10^8 as its 8 decimal digits in ASCII, the most significant in the lowest byte,
+// computed in a register: 4 + 4 digits, then 2 + 2 of each half (x 10486 >> 20 is / 100 below
+// 10^4), then 1 + 1 (x 103 >> 10 is / 10 below 100). Digits stored one by one and read back a
+// character at a time cost more: the whole conversion took 22.8 ns a number before and 14.1
+// after in a scratch loop over a report run's channels, 29.8 and 22.6 ns in
+// BM_TimeseriesNumber (docs/performance.md).
 std::uint64_t eight_digits(std::uint32_t n) {
   const std::uint64_t merged = (n / 10000) | (static_cast<std::uint64_t>(n % 10000) << 32);
   const std::uint64_t top = ((merged * 10486) >> 20) & ((0x7Full << 32) | 0x7Full);
@@ -91,42 +49,84 @@ std::uint64_t eight_digits(std::uint32_t n) {
   return tens | 0x3030303030303030ull;
 }
 
-void put8(char* p, std::uint64_t w) { std::memcpy(p, &w, 8); }
+constexpr std::uint64_t kZeros = 0x3030303030303030ull;  // "00000000"
 
-// place_digits for `digits` <= 8 from their word w (eight_digits of m 10^(8 - digits): the
-// digits left-aligned, '0' after them). Whole words are written past the end (at most 16
-// characters from p in all), the end returned is that of the text.
-char* place_digits8(char* p, std::uint64_t w, int x, int digits) {
-  // n: the digits before w's trailing '0's, from the highest byte of w that is not '0' (its
-  // first digit is not)
-  const std::uint64_t z = w ^ 0x3030303030303030ull;
+// w's lowest byte first at p, on any machine (the compilers fold the byte-order test)
+void put8(char* p, std::uint64_t w) {
+  const std::uint32_t one = 1;
+  unsigned char low;
+  std::memcpy(&low, &one, 1);
+  if (low != 1) {  // big-endian: reverse the bytes
+    w = ((w & 0x00000000FFFFFFFFull) << 32) | (w >> 32);
+    w = ((w & 0x0000FFFF0000FFFFull) << 16) | ((w >> 16) & 0x0000FFFF0000FFFFull);
+    w = ((w & 0x00FF00FF00FF00FFull) << 8) | ((w >> 8) & 0x00FF00FF00FF00FFull);
+  }
+  std::memcpy(p, &w, 8);
+}
+
+// 1 + the index of w's highest nonzero byte (w != 0)
+int bytes_used(std::uint64_t w) {
 #if defined(__GNUC__) || defined(__clang__)
-  const int n = 8 - __builtin_clzll(z) / 8;
+  return 8 - __builtin_clzll(w) / 8;
 #else
   int n = 8;
-  while (((z >> (8 * (n - 1))) & 0xff) == 0) --n;
+  while (((w >> (8 * (n - 1))) & 0xff) == 0) --n;
+  return n;
 #endif
+}
+
+// The digit string d of 16 characters (d0: its first 8, d1: the next 8) from its k-th
+// character on, at p: 16 characters written for k < 8, 8 for k >= 8 (what lies past the
+// string is NUL)
+void put_digits(char* p, std::uint64_t d0, std::uint64_t d1, int k) {
+  if (k == 0) {
+    put8(p, d0);
+    put8(p + 8, d1);
+  } else if (k < 8) {
+    put8(p, (d0 >> (8 * k)) | (d1 << (64 - 8 * k)));
+    put8(p + 8, d1 >> (8 * k));
+  } else {
+    put8(p, d1 >> (8 * (k - 8)));
+  }
+}
+
+// The `digits` (1-15) digits of m at p in %g's fixed form (-4 <= x < digits) or as the
+// mantissa of its exponential form, trailing zeros dropped; returns the end. The digits are
+// left-aligned in a 16-character string of two words ('0' after them), and the text is
+// written a word at a time from it: past the end too, at most 24 characters from p in all.
+char* place_digits(char* p, std::uint64_t m, int x, int digits) {
+  std::uint64_t d0, d1 = kZeros;
+  if (digits <= 8) {
+    d0 = eight_digits(static_cast<std::uint32_t>(m * kPow10i[8 - digits]));
+  } else {
+    const std::uint64_t all = m * kPow10i[16 - digits];  // < 10^16
+    d0 = eight_digits(static_cast<std::uint32_t>(all / kPow10i[8]));
+    d1 = eight_digits(static_cast<std::uint32_t>(all % kPow10i[8]));
+  }
+  // n: the digits before the trailing '0's (the first digit is not '0')
+  const std::uint64_t z0 = d0 ^ kZeros, z1 = d1 ^ kZeros;
+  const int n = z1 != 0 ? 8 + bytes_used(z1) : bytes_used(z0);
   if (x >= -4 && x < digits) {  // fixed
     if (x >= 0) {
-      put8(p, w);
+      put_digits(p, d0, d1, 0);
       p += x + 1;  // x + 1 <= digits: the integer's digits (any past n are '0')
       if (n > x + 1) {
         *p = '.';
-        put8(p + 1, w >> (8 * (x + 1)));  // x + 1 <= 7
+        put_digits(p + 1, d0, d1, x + 1);
         p += n - x;
       }
     } else {
       put8(p, 0x3030303030302e30ull);  // "0.000000"
       p += 1 - x;                      // "0." and -x - 1 zeros
-      put8(p, w);
+      put_digits(p, d0, d1, 0);
       p += n;
     }
     return p;
   }
-  *p = static_cast<char>(w & 0xff);  // exponential
+  *p = static_cast<char>(d0 & 0xff);  // exponential
   if (n == 1) return p + 1;
   p[1] = '.';
-  put8(p + 2, w >> 8);
+  put_digits(p + 2, d0, d1, 1);
   return p + n + 1;
 }
 
@@ -170,9 +170,7 @@ char* format_general(char* first, double v, int digits) {
     ++x;
   }
   if (v < 0.0) *p++ = '-';
-  p = kLittleEndian && digits <= 8
-          ? place_digits8(p, eight_digits(static_cast<std::uint32_t>(m) * kPow10i[8 - digits]), x, digits)
-          : place_digits(p, m, x, digits);
+  p = place_digits(p, m, x, digits);
   if (x >= -4 && x < digits) return p;  // fixed: no exponent
   *p++ = 'e';
   *p++ = x < 0 ? '-' : '+';

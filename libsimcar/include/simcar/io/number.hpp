@@ -11,7 +11,7 @@ namespace simcar::io {
 /// value. Byte for byte the text of std::to_chars(general, digits), about twice as fast for
 /// the numbers a run's channels take (bench_components' BM_TimeseriesNumber: 22.6 against
 /// 43.6 ns a number at 6 digits): the digits come from one product with an exact power of
-/// ten (up to 8 of them then turned to text in a register), and any value whose rounding
+/// ten (then turned to text 8 at a time in a register), and any value whose rounding
 /// that product could get wrong (within a few units in its last place of a half), or that
 /// lies outside 1e-280..1e280, or with more than 15 digits, is left to std::to_chars.
 /// `first` needs 32 characters (more than the text's length may be overwritten). Returns the end.
