@@ -9,7 +9,7 @@ namespace simcar::io {
 /// the decimal exponent X of the rounded value has -4 <= X < digits, exponential ("1.5e-05")
 /// otherwise, trailing zeros dropped; rounded to nearest, ties to even, from v's exact binary
 /// value. Byte for byte the text of std::to_chars(general, digits), about twice as fast for
-/// the numbers a run's channels take (bench_components' BM_TimeseriesNumber: 22.6 against
+/// the numbers a run's channels take (bench_components' BM_TimeseriesNumber: 22 against
 /// 43.6 ns a number at 6 digits): the digits come from one product with an exact power of
 /// ten (then turned to text 8 at a time in a register), and any value whose rounding
 /// that product could get wrong (within a few units in its last place of a half), or that
