@@ -594,3 +594,41 @@ TEST_CASE("stated results: a quantity the study cannot give says why (not in the
   CHECK(r[7].ours == "1.25");
   fs::remove_all(dir);
 }
+
+TEST_CASE("stated results: the expected file's form is checked before a study, naming the row and key", "[io][study]") {
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_expected_form";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto check = [&](const std::string& doc) {
+    std::ofstream(dir / "e.json") << doc;
+    check_expected_file((dir / "e.json").string());
+  };
+  const auto row = [](const std::string& quantity, const std::string& compare) {
+    return R"({"rows": [{"section": "x", "statement": "s", "report": "r", "verdict": "agrees", "quantity": )" +
+           quantity + R"(, "compare": )" + compare + "}]}";
+  };
+  const std::string near = R"({"kind": "near", "value": 1, "tolerance": 0.1})";
+  CHECK_NOTHROW(check(row(R"({"limits": ["a", "b"], "aggregate": "min"})", near)));
+  CHECK_NOTHROW(check(row(R"({"runs": ["a"], "measure": "rail_climb", "field": "crossed", "aggregate": "all"})",
+                          R"({"kind": "equals", "value": true})")));
+  CHECK_THROWS_WITH(check("{}"), Catch::Contains("e.json") && Catch::Contains("rows"));
+  CHECK_THROWS_WITH(check(R"({"rows": 5})"), Catch::Contains("rows"));
+  CHECK_THROWS_WITH(check(row(R"({"limits": ["a"], "aggregate": "mean"})", near)),
+                    Catch::Contains("rows[0].quantity.aggregate") && Catch::Contains("'mean'"));
+  CHECK_THROWS_WITH(check(row(R"({"run": "a", "measure": "rail_clim"})", near)),
+                    Catch::Contains("rows[0].quantity.measure") && Catch::Contains("rail_clim"));
+  CHECK_THROWS_WITH(check(row(R"({"run": "a", "peak": "no_such_channel"})", near)), Catch::Contains("no_such_channel"));
+  CHECK_THROWS_WITH(check(row(R"({"run": "a", "peak": "axle1_left_lateral_force_lbf"})",
+                              R"({"kind": "relative", "value": 0, "tolerance": 0.1})")),
+                    Catch::Contains("rows[0].compare.value") && Catch::Contains("other than 0"));
+  CHECK_THROWS_WITH(check(row(R"({"run": "a", "peak": "axle1_left_lateral_force_lbf"})", R"({"kind": "about"})")),
+                    Catch::Contains("rows[0].compare.kind") && Catch::Contains("'about'"));
+  CHECK_THROWS_WITH(check(row(R"({"run": "a", "measure": "rail_climb"})", R"({"kind": "equals", "value": true})")),
+                    Catch::Contains("crossed"));
+  // a results.json that is not a study's is named, not a raw parser message
+  std::ofstream(dir / "results.json") << R"({"runs": [{"id": "a"}], "limits": []})";
+  check(row(R"({"run": "a", "peak": "axle1_left_lateral_force_lbf"})", near));
+  CHECK_THROWS_WITH(compare_stated_results(dir.string(), (dir / "e.json").string()),
+                    Catch::Contains("results.json") && Catch::Contains("not a study's"));
+  fs::remove_all(dir);
+}

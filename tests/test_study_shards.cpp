@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "simcar/core/error.hpp"
@@ -285,4 +286,110 @@ TEST_CASE("results.csv carries each run's scenario parameters and every measure'
       CHECK(r.at("parameters").at("balance_speed_mph") == 15.0);
     }
   fs::remove_all(base);
+}
+
+TEST_CASE("resume after runs are added and reordered gives the tables of a fresh study", "[study]") {
+  // the varied-field columns depend on the whole study: a reused record's row gets them from
+  // the study as it is now (a resume once pasted the old line back, its values shifted a column
+  // when a run with a new field was added, or swapped when two runs changed places)
+  const fs::path base = small_study("simcar_test_resume_columns");
+  const auto study = [&](const std::string& runs) {
+    std::ofstream(base / "study.json") << R"({"name": "small", "runs": [)" << runs << "]}";
+    return load_study((base / "study.json").string());
+  };
+  const std::string a = R"({"id": "A", "scenario": "s.json", "set": {"wheel_rail.mu": 0.4}})";
+  const std::string b = R"({"id": "B", "scenario": "s.json", "set": {"track.crosslevel_cusp_in": 0.25}})";
+  const std::string c = R"({"id": "C", "scenario": "s.json", "set": {"track.gauge_max_in": 57.5}})";
+  StudyOptions o;
+  o.jobs = 2;
+  run_study(study(a + "," + b), base.string(), (base / "out").string(), o);
+  o.resume = true;
+  const Study now = study(b + "," + c + "," + a);
+  const StudyOutcome r = run_study(now, base.string(), (base / "out").string(), o);
+  CHECK(r.runs_reused == 2);
+  o.resume = false;
+  run_study(now, base.string(), (base / "fresh").string(), o);
+  CHECK(read(base / "out" / "results.csv") == read(base / "fresh" / "results.csv"));
+  // and the columns hold what their header says
+  std::istringstream lines(read(base / "out" / "results.csv"));
+  std::string header, row;
+  std::getline(lines, header);
+  const auto h = split(header);
+  const auto col = [&](const std::string& name) { return std::find(h.begin(), h.end(), name) - h.begin(); };
+  std::map<std::string, std::vector<std::string>> rows;
+  while (std::getline(lines, row)) rows[split(row)[0]] = split(row);
+  CHECK(rows.at("A")[static_cast<std::size_t>(col("wheel_rail.mu"))] == "0.4");
+  CHECK(rows.at("A")[static_cast<std::size_t>(col("track.crosslevel_cusp_in"))].empty());
+  CHECK(rows.at("B")[static_cast<std::size_t>(col("track.crosslevel_cusp_in"))] == "0.25");
+  CHECK(rows.at("C")[static_cast<std::size_t>(col("track.gauge_max_in"))] == "57.5");
+}
+
+TEST_CASE("resume reruns a run whose profile or geometry file changed", "[study]") {
+  const fs::path base = small_study("simcar_test_resume_files");
+  const std::string profiles = std::string(SIMCAR_SOURCE_DIR) + "/examples/profiles/";
+  fs::copy_file(profiles + "wheel-aar1b-new.csv", base / "wheel.csv");
+  // a set path is the caller's (relative to the working folder): given whole
+  std::ofstream(base / "study.json") << R"({"runs": [{"id": "p", "scenario": "s.json", "set": {
+      "wheel_rail.law": "profile", "wheel_rail.wheel_profile_file": ")"
+                                     << (base / "wheel.csv").string() << R"("}}]})";
+  const Study st = load_study((base / "study.json").string());
+  StudyOptions o;
+  o.resume = true;
+  CHECK(run_study(st, base.string(), (base / "out").string(), o).runs_reused == 0);
+  CHECK(run_study(st, base.string(), (base / "out").string(), o).runs_reused == 1);
+  fs::copy_file(profiles + "wheel-aar1b-worn.csv", base / "wheel.csv", fs::copy_options::overwrite_existing);
+  CHECK(run_study(st, base.string(), (base / "out").string(), o).runs_reused == 0);
+}
+
+TEST_CASE("a study's ids, sweeps and locks: duplicates refused, failed sweeps counted", "[study]") {
+  const fs::path base = small_study("simcar_test_study_checks");
+  // two limit searches of one id would write one limit.json (and share its temporary file)
+  std::ofstream(base / "dup.json") << R"({"limits": [
+      {"id": "l", "scenario": "s.json", "vary": "track.gauge_max_in", "from": 57, "to": 58, "measure": "rail_climb"},
+      {"id": "l", "scenario": "s.json", "vary": "track.gauge_max_in", "from": 57, "to": 59, "measure": "rail_climb"}]})";
+  CHECK_THROWS_WITH(load_study((base / "dup.json").string()),
+                    Catch::Contains("limits[1].id") && Catch::Contains("used twice"));
+  // a grid point's long id (its values) is cut, with a hash of the whole, so it names a folder
+  std::ofstream(base / "long.json") << R"({"grids": [{"id": "g", "scenario": "s.json", "vary": {"description": [")"
+                                    << std::string(300, 'x') << R"(", ")" << std::string(300, 'y') << R"("]}}]})";
+  const Study lg = load_study((base / "long.json").string());
+  REQUIRE(lg.runs.size() == 2);
+  CHECK(lg.runs[0].id.size() == 200);
+  CHECK(lg.runs[0].id != lg.runs[1].id);
+  // an explicit id that long is refused, naming the entry
+  std::ofstream(base / "longid.json") << R"({"runs": [{"id": ")" << std::string(300, 'z') << R"(", "scenario": "s.json"}]})";
+  CHECK_THROWS_WITH(load_study((base / "longid.json").string()),
+                    Catch::Contains("runs[0].id") && Catch::Contains("at most 200"));
+  // a study built in code: its ids are checked as load_study's
+  Study code;
+  StudyRun bad;
+  bad.id = "../escaped";
+  bad.scenario_path = "s.json";
+  code.runs.push_back(bad);
+  CHECK_THROWS_AS(run_study(code, base.string(), (base / "code").string(), StudyOptions{}), InputError);
+  CHECK_FALSE(fs::exists(base / "escaped"));
+  code.runs[0].id = "r";
+  code.runs[0].set = {{"wheel_rail.law", "profile"}};  // not JSON text: a string needs its quotes
+  CHECK_THROWS_WITH(run_study(code, base.string(), (base / "code").string(), StudyOptions{}),
+                    Catch::Contains("wheel_rail.law") && Catch::Contains("not JSON text"));
+  // a sweep that cannot run is a failure of the study
+  std::ofstream(base / "sweep.json")
+      << R"({"sweeps": [{"id": "w", "scenario": "nonexistent.json", "from": 10, "to": 12, "step": 1}]})";
+  const StudyOutcome sw = run_study(load_study((base / "sweep.json").string()), base.string(),
+                                    (base / "sweep-out").string(), StudyOptions{});
+  CHECK(sw.failed == 1);
+  REQUIRE(sw.failures.size() == 1);
+  CHECK_THAT(sw.failures[0], Catch::StartsWith("sweeps/w: "));
+  // another thread of this process holding the folder is refused; this thread's own is shared
+  const StudyLock mine((base / "locked").string());
+  const StudyLock nested((base / "locked").string());
+  bool refused = false;
+  std::thread([&] {
+    try {
+      const StudyLock other((base / "locked").string());
+    } catch (const InputError&) {
+      refused = true;
+    }
+  }).join();
+  CHECK(refused);
 }

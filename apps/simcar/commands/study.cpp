@@ -41,6 +41,11 @@ int study(const StudyArgs& a) {
   std::vector<std::pair<std::string, std::string>> sets;
   for (const auto& kv : a.sets) sets.push_back(parse_set(kv));
   const Study st = with_sets(load_study(a.path), sets);
+  const std::string dir = std::filesystem::path(a.path).parent_path().string();
+  const std::string expected =
+      st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string();
+  // a mistake in the expected file is found before the runs, not after them
+  if (!expected.empty() && so.shards == 0) check_expected_file(expected);
   const auto start = std::chrono::steady_clock::now();
   std::printf("simcar %s: study %s: %zu runs, %zu limit searches\n", version_string(), st.name.c_str(), st.runs.size(),
               st.limits.size());
@@ -70,7 +75,6 @@ int study(const StudyArgs& a) {
     line.show(text, done == 0 || done == total);
     if (done == total) line.finish();
   };
-  const std::string dir = std::filesystem::path(a.path).parent_path().string();
   // the lock is held until the page is written too
   const StudyLock lock(out, so.shards > 0 ? so.shard : 0);
   const StudyOutcome o = [&] {
@@ -97,9 +101,12 @@ int study(const StudyArgs& a) {
         so.shard, so.shards, o.runs, o.limits, o.sweeps, wall, o.failed, out.c_str(), so.shard);
     return 0;
   }
-  // the page is the command's (apps/simcar/report.cpp); the library writes the results
-  write_report(out, st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string(),
-               so.jobs);
+  // the page is the command's (apps/simcar/report.cpp); the library writes the results. The
+  // page of the tables before goes first: should the new one not be written, no page is left
+  // that shows other results than results.csv and results.json
+  std::error_code ec;
+  std::filesystem::remove(std::filesystem::path(out) / "report.html", ec);
+  write_report(out, expected, so.jobs);
   if (so.merge) std::printf("  merged %d parts\n", o.parts);
   std::printf("  done in %.1f s, %d failed; wrote %s/results.csv and %s/results.json\n", wall, o.failed, out.c_str(),
               out.c_str());

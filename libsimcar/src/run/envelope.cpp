@@ -22,6 +22,7 @@
 #include "simcar/output/measures.hpp"
 #include "simcar/run/batch.hpp"
 #include "simcar/run/run.hpp"
+#include "simcar/run/study.hpp"
 #include "simcar/track/part213.hpp"
 
 namespace simcar {
@@ -473,6 +474,7 @@ json search_json(const EnvelopeSearch& s) {
 json search_inputs(const EnvelopeVariable& v, double tol, const Scenario& base,
                    const std::vector<std::string>& criteria) {
   return {{"scenario", json::parse(to_json_string(base))},
+          {"files_sha256", sha256_hex(scenario_file_bytes(base))},  // its geometry and profile files
           {"variable", v.name},
           {"from", v.from},
           {"to", v.to},
@@ -704,6 +706,7 @@ std::string envelope_json_text(const EnvelopeResult& r) {
 
 std::string envelope_csv_text(const EnvelopeResult& r) {
   std::ostringstream o;
+  o.imbue(std::locale::classic());
   const auto f = [](const std::optional<double>& v) { return v ? num(std::round(*v * 1e6) / 1e6) : std::string(); };
   o << "variable,curve_deg,safe_in,trips_in,limit_in,limit_at_range_end,governing_speed_mph,tripped_by";
   for (int c = 1; c <= 5; ++c)

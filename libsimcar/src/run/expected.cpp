@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "simcar/core/error.hpp"
+#include "simcar/output/channels.hpp"
+#include "simcar/output/measures.hpp"
 #include "simcar/run/summary.hpp"
 
 namespace simcar {
@@ -32,6 +34,7 @@ json read_json(const fs::path& p) {
 
 std::string fmt(double v, int digits = 4) {
   std::ostringstream s;
+  s.imbue(std::locale::classic());
   s.precision(digits);
   s << v;
   return s.str();
@@ -48,9 +51,22 @@ struct Value {
 class Study {
  public:
   explicit Study(const std::string& dir) : dir_(dir) {
-    const json results = read_json(dir_ / "results.json");
-    for (const json& r : results.at("runs")) runs_[r.at("id").get<std::string>()] = r;
-    for (const json& l : results.at("limits")) limits_[l.at("id").get<std::string>()] = l;
+    const fs::path file = dir_ / "results.json";
+    const json results = read_json(file);
+    // the tables as run_study writes them: every run with its id and status, every limit search
+    // with its id and critical value
+    try {
+      for (const json& r : results.at("runs")) {
+        (void)r.at("status").get<std::string>();
+        runs_[r.at("id").get<std::string>()] = r;
+      }
+      for (const json& l : results.at("limits")) {
+        (void)l.at("critical_value");
+        limits_[l.at("id").get<std::string>()] = l;
+      }
+    } catch (const json::exception& e) {
+      throw InputError(file.string(), std::string("is not a study's results.json: ") + e.what());
+    }
   }
   // why run `id` has no summary
   std::string run_absence(const std::string& id) const {
@@ -138,6 +154,7 @@ Value quantity(Study& st, const json& q, const std::string& where) {
   }
   const std::string agg = q.value("aggregate", "");
   if (q.contains("limits")) {
+    if (agg != "min" && agg != "max") bad(where, "\"aggregate\" of limits is \"min\" or \"max\", not '" + agg + "'");
     Value v;
     for (const auto& id : q.at("limits")) {
       const auto c = st.limit(id.get<std::string>());
@@ -218,13 +235,136 @@ std::string judge(const Value& v, const json& c, std::string& note, const std::s
   bad(where, "unknown compare kind '" + kind + "'");
 }
 
+// The form of one row (expected.hpp), checked without a study: every key a row may have, the
+// names of channels and measures, the aggregates, the compare kinds and their numbers.
+void check_row(const json& r, const std::string& where) {
+  if (!r.is_object()) bad(where, "expected an object");
+  for (auto it = r.begin(); it != r.end(); ++it)
+    if (!(it.key() == "section" || it.key() == "statement" || it.key() == "report" || it.key() == "quantity" ||
+          it.key() == "compare" || it.key() == "verdict" || it.key() == "reading" || it.key() == "before"))
+      bad(where + "." + it.key(), "unknown key");
+  const auto string_at = [&](const json& j, const char* key, const std::string& at) {
+    if (!j.contains(key) || !j.at(key).is_string()) bad(at + "." + key, "expected a string");
+    return j.at(key).get<std::string>();
+  };
+  const auto number_at = [&](const json& j, const char* key, const std::string& at) {
+    if (!j.contains(key) || !j.at(key).is_number()) bad(at + "." + key, "expected a number");
+    return j.at(key).get<double>();
+  };
+  for (const char* k : {"section", "statement", "report"}) string_at(r, k, where);
+  const std::string verdict = string_at(r, "verdict", where);
+  if (verdict != "agrees" && verdict != "differs" && verdict != "calibrated" && verdict != "n/a")
+    bad(where + ".verdict", "'" + verdict + "' is not agrees, differs, calibrated or n/a");
+  if (r.contains("reading")) string_at(r, "reading", where);
+  if (r.contains("before") && !r.at("before").is_object()) bad(where + ".before", "expected an object");
+
+  if (!r.contains("quantity") || !r.at("quantity").is_object()) bad(where + ".quantity", "expected an object");
+  const json& q = r.at("quantity");
+  const std::string qw = where + ".quantity";
+  const int forms = static_cast<int>(q.contains("run")) + static_cast<int>(q.contains("runs")) +
+                    static_cast<int>(q.contains("limit")) + static_cast<int>(q.contains("limits"));
+  if (forms != 1) bad(qw, "needs exactly one of run, runs, limit or limits");
+  const auto ids = [&](const char* key) {
+    if (!q.at(key).is_array() || q.at(key).empty()) bad(qw + "." + key, "expected a non-empty array of ids");
+    for (const auto& id : q.at(key))
+      if (!id.is_string()) bad(qw + "." + key, "expected a non-empty array of ids");
+  };
+  const std::string agg = q.contains("aggregate") ? string_at(q, "aggregate", qw) : "";
+  bool crossed = false;  // the quantity is a truth (a measure's "crossed"), not a number
+  if (q.contains("limit") || q.contains("limits")) {
+    if (q.contains("limit")) {
+      string_at(q, "limit", qw);
+      if (!agg.empty()) bad(qw + ".aggregate", "one limit takes no aggregate");
+    } else {
+      ids("limits");
+      if (agg != "min" && agg != "max") bad(qw + ".aggregate", "of limits is \"min\" or \"max\", not '" + agg + "'");
+    }
+  } else {
+    if (q.contains("run")) {
+      string_at(q, "run", qw);
+      if (!agg.empty()) bad(qw + ".aggregate", "one run takes no aggregate");
+    } else {
+      ids("runs");
+    }
+    if (q.contains("peak") == q.contains("measure")) bad(qw, "a run quantity needs \"peak\" or \"measure\"");
+    if (q.contains("peak")) {
+      output::channel_from_name(string_at(q, "peak", qw), qw + ".peak");
+      const std::string of = q.contains("of") ? string_at(q, "of", qw) : "max";
+      if (of != "max" && of != "min") bad(qw + ".of", "is \"max\" or \"min\", not '" + of + "'");
+    } else {
+      try {
+        output::measure_from_name(string_at(q, "measure", qw));
+      } catch (const InputError& e) {
+        bad(qw + ".measure", e.what());
+      }
+      const std::string field = q.contains("field") ? string_at(q, "field", qw) : "value";
+      if (field != "value" && field != "crossed")
+        bad(qw + ".field", "is \"value\" or \"crossed\", not '" + field + "'");
+      crossed = field == "crossed";
+    }
+    if (q.contains("runs")) {
+      if (agg == "all" || agg == "any") {
+        if (!crossed) bad(qw + ".aggregate", "'" + agg + "' needs a measure's \"field\": \"crossed\"");
+      } else if (agg == "max" || agg == "min" || agg == "argmax") {
+        if (crossed) bad(qw + ".aggregate", "'" + agg + "' needs a number, not a measure's \"crossed\"");
+        if (agg == "argmax") {
+          if (!q.contains("measure")) bad(qw + ".aggregate", "'argmax' needs a measure");
+          string_at(q, "by", qw);
+        }
+      } else {
+        bad(qw + ".aggregate", "of runs is max, min, all, any or argmax, not '" + agg + "'");
+      }
+      if (agg == "argmax") crossed = false;  // the quantity is the "by" field's value
+    }
+  }
+
+  if (!r.contains("compare") || !r.at("compare").is_object()) bad(where + ".compare", "expected an object");
+  const json& c = r.at("compare");
+  const std::string cw = where + ".compare";
+  const std::string kind = string_at(c, "kind", cw);
+  if (kind == "calibrated") return;
+  if (kind == "equals") {
+    if (!c.contains("value") || !c.at("value").is_boolean()) bad(cw + ".value", "expected true or false");
+    if (!crossed) bad(cw + ".kind", "'equals' needs a crossed quantity (a measure's \"field\": \"crossed\")");
+    return;
+  }
+  if (crossed) bad(cw + ".kind", "'" + kind + "' needs a number, not a measure's \"crossed\" (use 'equals')");
+  if (kind == "near" || kind == "relative") {
+    const double value = number_at(c, "value", cw);
+    if (!(number_at(c, "tolerance", cw) >= 0.0)) bad(cw + ".tolerance", "expected a number >= 0");
+    if (kind == "relative" && value == 0.0) bad(cw + ".value", "0: a relative comparison needs a value other than 0");
+  } else if (kind == "below") {
+    number_at(c, "value", cw);
+  } else if (kind == "within") {
+    if (!(number_at(c, "low", cw) < number_at(c, "high", cw))) bad(cw, "'within' needs low < high");
+  } else if (kind == "band") {
+    number_at(c, "value", cw);
+    if (!(number_at(c, "below", cw) >= 0.0)) bad(cw + ".below", "expected a number >= 0");
+    if (!(number_at(c, "step", cw) > 0.0)) bad(cw + ".step", "expected a number > 0");
+  } else {
+    bad(cw + ".kind", "'" + kind + "' is not near, relative, equals, below, within, band or calibrated");
+  }
+}
+
+// the expected file's rows, each checked (check_row)
+json checked_rows(const std::string& expected_path) {
+  const json doc = read_json(expected_path);
+  if (!doc.is_object() || !doc.contains("rows") || !doc.at("rows").is_array())
+    bad(expected_path, "is not an expected file: it needs \"rows\", an array of stated results");
+  const json& rows = doc.at("rows");
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    check_row(rows[i], expected_path + ": rows[" + std::to_string(i) + "]");
+  return rows;
+}
+
 }  // namespace
 
+void check_expected_file(const std::string& expected_path) { (void)checked_rows(expected_path); }
+
 std::vector<StatedResult> compare_stated_results(const std::string& out_dir, const std::string& expected_path) {
-  const json doc = read_json(expected_path);
+  const json rows = checked_rows(expected_path);
   Study st(out_dir);
   std::vector<StatedResult> out;
-  const json& rows = doc.at("rows");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const json& r = rows[i];
     const std::string where = expected_path + ": rows[" + std::to_string(i) + "]";

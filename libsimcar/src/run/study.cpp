@@ -70,14 +70,21 @@ std::vector<std::pair<std::string, std::string>> sets(const json& j, const std::
   return out;
 }
 
+// the longest id: an id names a folder, and a file system's names stop at 255 bytes
+constexpr std::size_t kMaxId = 200;
+
 // a run's folder name: letters, digits, '-', '_' and '.', never empty and not starting with '.'
-// (so ".." or "" cannot write outside runs/)
-std::string safe_id(std::string id) {
+// (so ".." or "" cannot write outside runs/), at most kMaxId characters; `where` the entry
+std::string safe_id(std::string id, const std::string& source, const std::string& where) {
   for (char& c : id)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '-';
   if (id.empty() || id.front() == '.')
-    throw InputError("id", "'" + id.substr(0, 60) +
-                               "' is not a usable id: ids name folders, so they may not be empty or start with '.'");
+    bad(source, where + ".id",
+        "'" + id.substr(0, 60) + "' is not a usable id: ids name folders, so they may not be empty or start with '.'");
+  if (id.size() > kMaxId)
+    bad(source, where + ".id",
+        "'" + id.substr(0, 60) + "...' is " + std::to_string(id.size()) + " characters long: ids name folders, at most " +
+            std::to_string(kMaxId));
   return id;
 }
 
@@ -175,7 +182,7 @@ Study load_study(const std::string& path) {
   st.expected = text(j, "expected", path, "study");
   std::set<std::string> ids;
   const auto add = [&](StudyRun r, const std::string& where) {
-    r.id = safe_id(r.id);
+    r.id = safe_id(r.id, path, where);
     if (!ids.insert(r.id).second) bad(path, where, "run id '" + r.id + "' is used twice");
     st.runs.push_back(std::move(r));
   };
@@ -239,6 +246,9 @@ Study load_study(const std::string& path) {
           r.set.emplace_back(axes[k].first, axes[k].second[index[k]]);
           r.id += "_" + format_value(axes[k].second[index[k]]);
         }
+        // a grid point's id names its values, which can be long (a list of track segments):
+        // past kMaxId its end gives way to a hash of the whole, so that it stays unique
+        if (r.id.size() > kMaxId) r.id = r.id.substr(0, kMaxId - 17) + "-" + sha256_hex(r.id).substr(0, 16);
         add(r, where);
       }
     }
@@ -246,12 +256,14 @@ Study load_study(const std::string& path) {
   if (j.contains("limits")) {
     const json& limits = j.at("limits");
     if (!limits.is_array()) bad(path, "limits", "expected an array");
+    std::set<std::string> limit_ids;
     for (std::size_t i = 0; i < limits.size(); ++i) {
       const std::string where = "limits[" + std::to_string(i) + "]";
       const json& l = limits[i];
       only_keys(l, {"id", "scenario", "set", "vary", "from", "to", "measure", "tol", "whole_runs"}, path, where);
       LimitSearch s;
-      s.id = safe_id(text(l, "id", path, where, "limit" + std::to_string(i + 1)));
+      s.id = safe_id(text(l, "id", path, where, "limit" + std::to_string(i + 1)), path, where);
+      if (!limit_ids.insert(s.id).second) bad(path, where + ".id", "limit search id '" + s.id + "' is used twice");
       s.scenario_path = text(l, "scenario", path, where);
       s.set = with_common(sets(l, path, where));
       s.vary = text(l, "vary", path, where);
@@ -287,7 +299,7 @@ Study load_study(const std::string& path) {
       const json& w = sweeps[i];
       only_keys(w, {"id", "scenario", "set", "vary", "from", "to", "step"}, path, where);
       Sweep sw;
-      sw.id = safe_id(text(w, "id", path, where, "sweep" + std::to_string(i + 1)));
+      sw.id = safe_id(text(w, "id", path, where, "sweep" + std::to_string(i + 1)), path, where);
       if (!sweep_ids.insert(sw.id).second) bad(path, where + ".id", "sweep id '" + sw.id + "' is used twice");
       sw.scenario_path = text(w, "scenario", path, where);
       sw.set = with_common(sets(w, path, where));
@@ -463,6 +475,14 @@ std::string file_bytes(const fs::path& p) {
 }
 }  // namespace
 
+std::string scenario_file_bytes(const Scenario& s) {
+  std::string text;
+  for (const std::string* f :
+       {&s.track.geometry_file, &s.wheel_rail_law.wheel_profile_file, &s.wheel_rail_law.rail_profile_file})
+    if (!f->empty()) text += "\nfile " + *f + "\n" + file_bytes(*f);
+  return text;
+}
+
 std::string sha256_hex(const std::string& bytes) {
   // FIPS 180-4 §4.2.2 (constants), §5.3.3 (initial value), §6.2.2 (the computation)
   static const std::uint32_t k[64] = {
@@ -556,6 +576,21 @@ LockState state_of(const Holder& h) {
 
 }  // namespace
 
+namespace {
+// the locks this process holds, by the lock file's canonical path, with the thread that took
+// each: a nested lock of the same thread (the command's, then run_study's) is shared, another
+// thread's refused (two studies of one program into one folder would overwrite each other's
+// files, and the lock file alone, naming this process, cannot tell them apart)
+std::mutex& held_guard() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, std::thread::id>& held() {
+  static std::map<std::string, std::thread::id> h;
+  return h;
+}
+}  // namespace
+
 StudyLock::StudyLock(const std::string& out_dir, int shard) {
   const fs::path dir(out_dir);
   const fs::path whole = dir / ".simcar.lock";
@@ -564,6 +599,13 @@ StudyLock::StudyLock(const std::string& out_dir, int shard) {
   std::error_code ec;
   fs::create_directories(mine.parent_path(), ec);
   if (ec) throw OutputError(mine.parent_path().string() + ": cannot create the folder (" + ec.message() + ")");
+  const std::lock_guard<std::mutex> held_lock(held_guard());
+  key_ = fs::weakly_canonical(mine, ec).string();
+  if (ec) key_ = path_;
+  if (const auto h = held().find(key_); h != held().end()) {
+    if (h->second == std::this_thread::get_id()) return;  // nested in this thread's own lock
+    throw InputError(out_dir, "is in use by another thread of this process (a study or a part runs into it)");
+  }
   // the other kind of lock: a part may not start during a whole study or a merge, nor these
   // during a part (checked, not taken)
   if (shard > 0) {
@@ -607,10 +649,13 @@ StudyLock::StudyLock(const std::string& out_dir, int shard) {
   }
   fs::remove(tmp, ec);
   if (!owned_ && !ours) throw OutputError(path_ + ": cannot take the lock");
+  if (owned_) held()[key_] = std::this_thread::get_id();
 }
 
 StudyLock::~StudyLock() {
   if (!owned_) return;
+  const std::lock_guard<std::mutex> held_lock(held_guard());
+  held().erase(key_);
   std::error_code ec;
   fs::remove(path_, ec);
 }
@@ -670,14 +715,14 @@ struct Plan {
 };
 
 // a run's definition in its inputs hash, naming the form of its record's row: a record from a
-// build whose rows had other columns (before the scenario parameters and units) is run again
-// on --resume rather than mixed into the table
-constexpr const char* kRunRecord = "run (row: scenario parameters, measure units)";
+// build whose rows had other columns (before the scenario parameters and units, or whose csv
+// held the whole line, varied fields included) is run again on --resume rather than mixed into
+// the table
+constexpr const char* kRunRecord = "run (row: scenario parameters, measure units; csv from the parameters on)";
 
 std::string inputs_hash(const std::string& definition, const Scenario& s) {
-  std::string text = std::string("simcar ") + version_string() + "\n" + definition + "\n" + to_json_string(s);
-  if (!s.track.geometry_file.empty()) text += "\n" + file_bytes(s.track.geometry_file);
-  return sha256_hex(text);
+  return sha256_hex(std::string("simcar ") + version_string() + "\n" + definition + "\n" + to_json_string(s) +
+                    scenario_file_bytes(s));
 }
 
 json set_json(const std::vector<std::pair<std::string, std::string>>& set) {
@@ -877,17 +922,15 @@ std::vector<std::string> varied_fields(const Study& study) {
 // a measure's column in results.csv: its name and its unit (wheel_lift_lbf)
 std::string measure_column(const output::Measure& m) { return std::string(m.name) + "_" + m.unit; }
 
-// a run's row of results.csv (with its newline) and of results.json; `s` the scenario it ran
-// (nullptr: it did not load, its parameters are left empty)
-std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, const std::vector<std::string>& varied,
-                                     const Scenario* s) {
+// a run's row of results.json and the part of its row of results.csv from the parameter
+// columns on (with its newline), which its record keeps; `s` the scenario it ran (nullptr: it
+// did not load, its parameters are left empty). The row's first columns (id, status, the varied
+// fields) depend on the whole study, whose runs a --resume may add, drop or reorder: table_row
+// puts them in front when the tables are written.
+std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, const Scenario* s) {
   const output::MeasureTracker names;
   std::ostringstream csv;
   const std::string status = !b.ok ? "failed" : b.run.stats.derailment.occurred ? "derailed" : "ok";
-  std::map<std::string, std::string> vals;
-  for (const auto& [k, v] : r.set) vals[k] = format_value(v);
-  csv << csv_field(r.id) << ',' << status;
-  for (const auto& k : varied) csv << ',' << csv_field(vals.count(k) ? vals[k] : "");
   json jr = {{"id", r.id}, {"status", status}, {"scenario", r.scenario_path}};
   jr["set"] = set_json(r.set);
   json params = json::object();
@@ -925,6 +968,17 @@ std::pair<std::string, json> run_row(const StudyRun& r, const BatchResult& b, co
   return {csv.str(), jr};
 }
 
+// a run's whole line of results.csv: its id, status and the study's varied fields as the study
+// defines them now, then `tail` (run_row's, kept in its record)
+std::string table_row(const StudyRun& r, const json& row, const std::string& tail,
+                      const std::vector<std::string>& varied) {
+  std::map<std::string, std::string> vals;
+  for (const auto& [k, v] : r.set) vals[k] = format_value(v);
+  std::string line = csv_field(r.id) + "," + row.at("status").get<std::string>();
+  for (const auto& k : varied) line += "," + csv_field(vals.count(k) ? vals[k] : "");
+  return line + tail;
+}
+
 // a failed run's or limit search's line of StudyOutcome::failures (nothing for one that did not fail)
 void note_failure(const char* kind, const json& row, std::vector<std::string>& failures) {
   const bool failed = row.contains("status") ? row.at("status") == "failed" : row.contains("error");
@@ -934,8 +988,8 @@ void note_failure(const char* kind, const json& row, std::vector<std::string>& f
                      (error.empty() ? "(no message)" : error));
 }
 
-// results.csv, results.json and every limit.json from the rows; returns the failed runs and
-// limit searches (StudyOutcome::failures)
+// results.csv, results.json and every limit.json from the rows; returns the failed runs, limit
+// searches and sweeps (StudyOutcome::failures)
 std::vector<std::string> write_tables(const Study& study, const std::string& out_dir,
                                       const std::vector<std::string>& run_csv, const std::vector<json>& run_rows,
                                       const std::vector<json>& limit_rows, const std::vector<json>& sweep_rows) {
@@ -950,29 +1004,49 @@ std::vector<std::string> write_tables(const Study& study, const std::string& out
   csv << ",derailed_at_ft,error\n";
   std::vector<std::string> failed;
   json runs = json::array();
+  const std::vector<std::string> varied = varied_fields(study);
   for (std::size_t i = 0; i < run_rows.size(); ++i) {
-    csv << run_csv[i];
+    const StudyRun& r = study.runs[i];
+    csv << table_row(r, run_rows[i], run_csv[i], varied);
     note_failure("runs", run_rows[i], failed);
-    runs.push_back(run_rows[i]);
+    json row = run_rows[i];  // a reused record's: the scenario path and sets as the study names them now
+    row["scenario"] = r.scenario_path;
+    row["set"] = set_json(r.set);
+    runs.push_back(std::move(row));
   }
+  // every file of the tables is written and synced before any is put in place, so that a full
+  // disk or a kill leaves the tables of before or the new ones, never a mix (a resume's new
+  // results.csv beside the last results.json)
+  std::vector<std::unique_ptr<io::AtomicFile>> files;
+  const auto add_file = [&](const fs::path& path, const std::string& content) {
+    files.push_back(std::make_unique<io::AtomicFile>(path.string()));
+    files.back()->stream() << content;
+    files.back()->check();
+  };
   json jl = json::array();
   for (std::size_t i = 0; i < limit_rows.size(); ++i) {
     note_failure("limits", limit_rows[i], failed);
     const fs::path dir = fs::path(out_dir) / "limits" / study.limits[i].id;
     fs::create_directories(dir);
-    io::write_file_whole((dir / "limit.json").string(), limit_rows[i].dump(2) + "\n");
+    add_file(dir / "limit.json", limit_rows[i].dump(2) + "\n");
     jl.push_back(limit_rows[i]);
   }
-  io::write_file_whole((fs::path(out_dir) / "results.csv").string(), csv.str());
   // a sweep point that fails (the car leaving the model's range on a branch) is a result of the
-  // sweep, recorded with its message; the study's count of failures is of runs and limits
+  // sweep, recorded with its message; a sweep that cannot run at all (its scenario does not
+  // load, its field is not one) is a failure of the study, as a limit search's is
   json js = json::array();
-  for (const auto& w : sweep_rows) js.push_back(w);
-  io::write_file_whole(
-      (fs::path(out_dir) / "results.json").string(),
+  for (const auto& w : sweep_rows) {
+    note_failure("sweeps", w, failed);
+    js.push_back(w);
+  }
+  add_file(fs::path(out_dir) / "results.csv", csv.str());
+  add_file(
+      fs::path(out_dir) / "results.json",
       json{{"study", study.name}, {"description", study.description}, {"runs", runs}, {"limits", jl}, {"sweeps", js}}
               .dump(2) +
           "\n");
+  for (auto& f : files) f->close();
+  for (auto& f : files) f->commit();
   return failed;
 }
 
@@ -1073,8 +1147,37 @@ StudyOutcome merge_parts(const Study& study, const std::string& study_dir, const
 
 }  // namespace
 
+namespace {
+// a Study built in code as load_study would have made it: usable, unique ids (they name
+// folders), every set value JSON text
+void check_study(const Study& study) {
+  const auto ids = [](const char* kind, const std::vector<std::string>& list) {
+    std::set<std::string> seen;
+    for (const std::string& id : list) {
+      const std::string where = std::string(kind) + " id '" + id.substr(0, 60) + "'";
+      if (safe_id(id, "the study", where) != id)
+        throw InputError(where, "ids name folders: letters, digits, '-', '_' and '.' only");
+      if (!seen.insert(id).second) throw InputError(where, "is used twice");
+    }
+  };
+  const auto sets = [](const std::string& id, const std::vector<std::pair<std::string, std::string>>& set) {
+    for (const auto& [k, v] : set)
+      if (json::parse(v, nullptr, false).is_discarded())
+        throw InputError(id + ": set " + k, "'" + v.substr(0, 60) + "' is not JSON text (a string needs its quotes)");
+  };
+  std::vector<std::string> r, l, w;
+  for (const auto& x : study.runs) r.push_back(x.id), sets(x.id, x.set);
+  for (const auto& x : study.limits) l.push_back(x.id), sets(x.id, x.set);
+  for (const auto& x : study.sweeps) w.push_back(x.id), sets(x.id, x.set);
+  ids("run", r);
+  ids("limit search", l);
+  ids("sweep", w);
+}
+}  // namespace
+
 StudyOutcome run_study(const Study& study, const std::string& study_dir, const std::string& out_dir,
                        const StudyOptions& opt, const Progress& progress) {
+  check_study(study);
   if (opt.shards < 0 || (opt.shards > 0 && (opt.shard < 1 || opt.shard > opt.shards)) ||
       (opt.shards == 0 && opt.shard != 0))
     throw InputError("--shard", std::to_string(opt.shard) + "/" + std::to_string(opt.shards) +
@@ -1093,7 +1196,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
 
   StudyOutcome o;
   std::mutex guard;
-  std::string write_error;  // the first record that could not be written
+  std::string write_error;  // the first output (a run's files, a record) that could not be written
   const auto keep = [&](const std::function<void()>& write) {
     try {
       write();
@@ -1104,7 +1207,6 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
   };
 
   // the runs: read back (with resume) or run; a scenario that does not load is a failed row
-  const std::vector<std::string> varied = varied_fields(study);
   std::vector<std::string> run_csv(n);
   std::vector<json> run_rows(n);
   std::vector<std::size_t> to_run;
@@ -1115,7 +1217,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     if (!p.loaded[i]) {
       BatchResult b;
       b.error = p.load_errors[i];
-      std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied, nullptr);
+      std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, nullptr);
       keep([&] { write_record(rec_file, "", false, run_rows[i], run_csv[i]); });
       continue;
     }
@@ -1141,10 +1243,14 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     try {
       b.run = run_scenario(p.runs[i].scenario, p.runs[i].options);
       b.ok = true;
+    } catch (const OutputError& e) {  // its files could not be written (a full disk): not a result
+      const std::lock_guard<std::mutex> l(guard);
+      if (write_error.empty()) write_error = e.what();
+      return;
     } catch (const std::exception& e) {
       b.error = e.what();
     }
-    std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, varied, &p.runs[i].scenario);
+    std::tie(run_csv[i], run_rows[i]) = run_row(study.runs[i], b, &p.runs[i].scenario);
     keep([&] { write_record(rec_file, p.run_hash[i], b.ok, run_rows[i], run_csv[i]); });
     const std::lock_guard<std::mutex> l(guard);
     ++done;
@@ -1206,21 +1312,23 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
   const auto sweep_one = [&](std::size_t i) {
     const fs::path rec_file = record_path(out_dir, "sweeps", study.sweeps[i].id);
     if (opt.resume)
-      if (auto rec = read_record(rec_file, p.sweep_hash[i])) {
+      if (auto rec = read_record(rec_file, p.sweep_hash[i]); rec && rec->at("ok") == true) {
         sweep_rows[i] = rec->at("row");
         const std::lock_guard<std::mutex> l(guard);
         ++o.sweeps_reused;
         return;
       }
+    bool ok = true;
     try {
       sweep_rows[i] = sweep_json(run_sweep(study.sweeps[i], study_dir));
-    } catch (const std::exception& e) {  // a scenario that does not load: every point failed
+    } catch (const std::exception& e) {  // a scenario that does not load: the sweep failed
       SweepResult r;
       r.sweep = study.sweeps[i];
       sweep_rows[i] = sweep_json(r);
       sweep_rows[i]["error"] = e.what();
+      ok = false;
     }
-    keep([&] { write_record(rec_file, p.sweep_hash[i], true, sweep_rows[i]); });
+    keep([&] { write_record(rec_file, p.sweep_hash[i], ok, sweep_rows[i]); });
   };
 
   // runs, limit searches and sweeps in one pool, the costliest first (Plan::costs; ties in
@@ -1233,6 +1341,10 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
   for (std::size_t i : my_sweeps) items.push_back(n + nl + i);
   items = costliest_first(std::move(items), p.costs);
   parallel_for(static_cast<int>(items.size()), opt.jobs, [&](int k) {
+    {
+      const std::lock_guard<std::mutex> l(guard);
+      if (!write_error.empty()) return;  // an output could not be written: start nothing more
+    }
     const std::size_t item = items[static_cast<std::size_t>(k)];
     if (item < n)
       run_one(item);
@@ -1247,6 +1359,7 @@ StudyOutcome run_study(const Study& study, const std::string& study_dir, const s
     for (std::size_t i = 0; i < n; ++i)
       if (mine(i)) note_failure("runs", run_rows[i], o.failures);
     for (std::size_t i : my_limits) note_failure("limits", limit_rows[i], o.failures);
+    for (std::size_t i : my_sweeps) note_failure("sweeps", sweep_rows[i], o.failures);
     o.failed = static_cast<int>(o.failures.size());
     const json m = {{"study", study.name},        {"study_sha256", hash_of_study(study, study_dir, p)},
                     {"simcar", version_string()}, {"shard", opt.shard},

@@ -39,8 +39,15 @@ struct StatedResult {
   std::string before, before_verdict;  ///< an earlier version's value and verdict ("before"), if recorded
 };
 
+/// Checks the form of every row of `expected_path` (the keys above, the names of channels and
+/// measures, each compare's numbers) without a study: InputError naming the file, the row and
+/// the key. `simcar study` calls it before the first run, so that a mistake in the file does not
+/// wait for the study to finish.
+void check_expected_file(const std::string& expected_path);
+
 /// Evaluates every row of `expected_path` against the study in `out_dir` (results.json and
-/// runs/<id>/summary.json as run_study writes them). Throws InputError for a malformed row.
+/// runs/<id>/summary.json as run_study writes them). Throws InputError for a malformed row (as
+/// check_expected_file) or a results.json that is not a study's.
 std::vector<StatedResult> compare_stated_results(const std::string& out_dir, const std::string& expected_path);
 
 }  // namespace simcar

@@ -75,7 +75,8 @@ struct SweepResult {
 
 /// Runs a sweep (its points one after another). A failed point is recorded with its message (it
 /// is a result of the sweep, not counted among a study's failed runs); the next starts afresh
-/// from steady curving.
+/// from steady curving. A sweep that cannot run at all (its scenario does not load, its field is
+/// not one, too few perturbed rail lengths) throws, and a study counts it as failed.
 SweepResult run_sweep(const Sweep& sweep, const std::string& base_dir = ".");
 
 struct Study {
@@ -143,8 +144,8 @@ LimitResult find_limit(const LimitSearch& search, const std::string& base_dir = 
 std::string limit_json_text(const LimitResult& r);
 
 /// Runs a study into `out_dir` (results.csv, results.json, `runs/<id>/`, `limits/<id>/limit.json`;
-/// the `simcar study` command adds report.html). jobs <= 0: all cores. Returns the number of failed runs and limit
-/// searches. With `resume`, a run whose `runs/<id>/summary.json` is whole and was made by the same scenario, and a
+/// the `simcar study` command adds report.html). jobs <= 0: all cores. Returns the number of failed runs, limit
+/// searches and sweeps. With `resume`, a run whose `runs/<id>/summary.json` is whole and was made by the same scenario, and a
 /// limit search whose limit.json matches, are read back instead of rerun (a run's summary is written last, so its
 /// presence means the run finished); the tables come out identical to an uninterrupted study.
 int run_study(const Study& study, const std::string& study_dir, const std::string& out_dir, int jobs,
@@ -170,12 +171,14 @@ struct StudyOptions {
   std::function<void(int done, int total)> limit_progress = {};
 };
 
-/// What `run_study` did: failures among the runs and limit searches of the tables it wrote (or,
-/// for a part, of the part), and how many of each kind it read back instead of running.
+/// What `run_study` did: failures among the runs, limit searches and sweeps of the tables it
+/// wrote (or, for a part, of the part), and how many of each kind it read back instead of
+/// running. An output that cannot be written (a full disk) is not a failed run: run_study stops
+/// starting items and throws OutputError, and a --resume later runs what it did not finish.
 struct StudyOutcome {
   int failed = 0;
-  /// each failed run and limit search of this process's items, as "runs/ID: message" or
-  /// "limits/ID: message" (failed == failures.size())
+  /// each failed run, limit search and sweep of this process's items, as "runs/ID: message",
+  /// "limits/ID: message" or "sweeps/ID: message" (failed == failures.size())
   std::vector<std::string> failures;
   int runs = 0, runs_reused = 0;
   int limits = 0, limits_reused = 0;
@@ -217,12 +220,18 @@ std::vector<int> study_parts(const Study& study, const std::string& study_dir, i
 /// Hex SHA-256 of `bytes` (FIPS 180-4).
 std::string sha256_hex(const std::string& bytes);
 
+/// The bytes of every file a run of `s` reads besides the scenario itself (its track geometry
+/// file, its wheel and rail profile files), each under its path, for the inputs hashes that
+/// decide what a --resume reuses: an edited profile or geometry file is run again.
+std::string scenario_file_bytes(const Scenario& s);
+
 /// The lock of an output folder: DIR/.simcar.lock for a whole study or a merge, or
 /// DIR/shards/K/.simcar.lock for part K, each naming its holder (pid and host). Refuses
 /// (InputError) when another live process holds it, or holds the whole-study lock while a part
 /// starts (or a part's while a whole study or a merge starts); a lock left by a process of this
-/// host that is no longer running is taken over, with a message on stderr. A lock held by this
-/// process already is shared (a nested StudyLock does nothing). Released when destroyed.
+/// host that is no longer running is taken over, with a message on stderr. A lock the same
+/// thread holds already is shared (a nested StudyLock does nothing); one another thread of this
+/// process holds is refused (InputError). Released when destroyed.
 class StudyLock {
  public:
   StudyLock(const std::string& out_dir, int shard = 0);
@@ -231,7 +240,7 @@ class StudyLock {
   StudyLock& operator=(const StudyLock&) = delete;
 
  private:
-  std::string path_;
+  std::string path_, key_;
   bool owned_ = false;
 };
 
