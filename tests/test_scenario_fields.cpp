@@ -109,4 +109,64 @@ TEST_CASE("the traps of a new user's scenario: labels, segments beside the layou
   std::ofstream(dir / "layout.json") << R"({"track": {"gauge_max_in": 57.0}})";
   CHECK(load_scenario((dir / "layout.json").string(), {R"(track.segments=[{"length_ft": 100}])"}).track.segments.size() ==
         1);
+  // a --set of a field the file's segments replace would be ignored: refused
+  std::ofstream(dir / "segments.json") << R"({"track": {"segments": [{"length_ft": 390}]}})";
+  CHECK_THROWS_WITH(load_scenario((dir / "segments.json").string(), {"track.gauge_max_in=60"}),
+                    Catch::Contains("--set track.gauge_max_in") && Catch::Contains("has no effect"));
+}
+
+TEST_CASE("a geometry file replaces the analytic layout: its fields are refused by --set, and the scenario round-trips",
+          "[scenario]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "simcar_test_scenario_geometry";
+  fs::create_directories(dir);
+  const std::string csv = std::string(SIMCAR_SOURCE_DIR) + "/examples/investigation/sample-run.csv";
+  std::ofstream(dir / "file.json") << R"({"track": {"geometry_file": ")" << csv << R"("}})";
+  const Scenario s = load_scenario((dir / "file.json").string(), {});
+  CHECK(s.track.curve_deg == 0.0);
+  CHECK(s.track.perturbed_rail_lengths == 0);
+  // a --set the file would override: refused, not recorded in summary.json as if it had run
+  for (const char* set : {"track.curve_deg=10", "track.superelevation_in=4", "track.perturbed_rail_lengths=3"}) {
+    INFO(set);
+    CHECK_THROWS_WITH(load_scenario((dir / "file.json").string(), {set}),
+                      Catch::Contains("track.geometry_file") && Catch::Contains("has no effect"));
+  }
+  // a geometry file set on the command line beside a file's own analytic curve: refused
+  std::ofstream(dir / "curve.json") << R"({"track": {"curve_deg": 3}})";
+  CHECK_THROWS_WITH(load_scenario((dir / "curve.json").string(), {"track.geometry_file=" + csv}),
+                    Catch::Contains("--set track.geometry_file") && Catch::Contains("track.curve_deg"));
+  // ... and on the default scenario it takes the layout's values
+  CHECK(load_scenario("", {"track.geometry_file=" + csv}).track.curve_deg == 0.0);
+  // the scenario as run (summary.json's) reads back to the same scenario, and so does a change of it
+  const std::string text = to_json_string(s);
+  CHECK(to_json_string(parse_scenario(text, "again.json", {})) == text);
+  CHECK(parse_scenario(text, "again.json", {"speed_mph=12"}).speed_mph == 12.0);
+}
+
+TEST_CASE("random track: every field of it can be set by path, and the scenario as run keeps them all", "[scenario]") {
+  // a scenario without random track, or one whose random track gives only some fields
+  const Scenario a = load_scenario("", {"track.random.seed=7"});
+  REQUIRE(a.track.random);
+  CHECK(a.track.random->seed == 7u);
+  CHECK(a.track.random->fra_class == track::RandomSpec{}.fra_class);
+  const Scenario b = parse_scenario(R"({"track": {"random": {"fra_class": 3}}})", "r.json", {"track.random.scale=2"});
+  CHECK(b.track.random->fra_class == 3);
+  CHECK(b.track.random->scale == 2.0);
+  // the fields beyond class, seed, length and scale, set in code, survive the scenario's text
+  Scenario c = load_scenario("", {});
+  track::RandomSpec r;
+  r.alignment = false;
+  r.spacing_ft = 1.0;
+  r.taper_ft = 10.0;
+  r.min_wavelength_ft = 8.0;
+  c.track.random = r;
+  const Scenario d = parse_scenario(to_json_string(c), "c.json", {});
+  REQUIRE(d.track.random);
+  CHECK_FALSE(d.track.random->alignment);
+  CHECK(d.track.random->profile);
+  CHECK(d.track.random->spacing_ft == 1.0);
+  CHECK(d.track.random->taper_ft == 10.0);
+  CHECK(d.track.random->min_wavelength_ft == 8.0);
+  CHECK_THROWS_WITH(load_scenario("", {"track.random.alignment=3"}),
+                    Catch::Contains("track.random.alignment") && Catch::Contains("true or false"));
 }

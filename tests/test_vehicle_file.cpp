@@ -189,6 +189,10 @@ TEST_CASE("the vehicle-file loader is strict", "[vehicle_file]") {
   fails_with("[1, 2]", "(document)", "expected an object");
   fails_with("{\"body_mass\": 1e999}", "car.json", "malformed JSON");
   fails_with("{\"body_mass\": ", "car.json", "malformed JSON");
+  // the strict reader of every input file: a key given twice, nesting without end
+  fails_with(with("body_mass", 5.0).substr(0, with("body_mass", 5.0).rfind('}')) + ", \"body_mass\": 100}", "body_mass",
+             "duplicate key");
+  fails_with(std::string(100000, '[') + std::string(100000, ']'), "car.json", "nested deeper than 64");
   CHECK_THROWS_WITH(load_vehicle_file(kDir + "no-such-car.json"), Catch::Contains("cannot open the vehicle file"));
   // a whole number is a number
   CHECK(parse_vehicle(with("wheel_radius", 18), "car.json").wheel_radius == 18.0);

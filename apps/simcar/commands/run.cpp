@@ -32,6 +32,7 @@ void read_interval(const std::string& interval, RunOptions& opt) {
 int run(const CLI::App& app, const RunArgs& a) {
   if (a.format != "csv" && a.format != "hdf5")
     throw InputError("--format", "'" + a.format.substr(0, 40) + "' is not a format (csv or hdf5)");
+  if (a.out.empty()) throw InputError("--out", "an empty folder name: give the output folder (default: out)");
   std::vector<std::string> sets;  // --integrator and --dt are --set integrator=... and dt_s=..., in their order
   for (const auto& [option, value] : in_given_order(app, {a.set_opt, a.integrator_opt, a.dt_opt}))
     sets.push_back(option == a.integrator_opt ? "integrator=\"" + value + "\""

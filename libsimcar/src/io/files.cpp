@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 
 #include "simcar/core/error.hpp"
 
@@ -17,6 +18,20 @@ namespace fs = std::filesystem;
 namespace {
 std::string reason() { return errno != 0 ? std::strerror(errno) : "unknown reason"; }
 }  // namespace
+
+std::string read_input_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, not a " + what);
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw InputError(path, "is not a regular file (a " + what + " is a file on disk, not a device or a pipe)");
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) > max_bytes)
+    throw InputError(path, "is larger than " + std::to_string(max_bytes >> 20) + " MB: not a " + what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the " + what);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path, "reading the " + what + " failed");
+  return text;
+}
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path), tmp_(path + ".tmp") {
   errno = 0;
@@ -37,6 +52,7 @@ void AtomicFile::check() {
 
 void AtomicFile::close() {
   if (closed_) return;
+  check();  // a write that failed already (a full disk) fails here, with the errno it left
   errno = 0;
   out_.flush();
   check();

@@ -7,6 +7,10 @@
 #include <set>
 #include <sstream>
 
+#include "simcar/core/error.hpp"
+#include "simcar/io/files.hpp"
+#include "simcar/io/json.hpp"
+
 namespace simcar {
 
 using nlohmann::ordered_json;
@@ -17,15 +21,15 @@ namespace {
   throw InputError(key, message + " (in vehicle file " + source + ")");
 }
 
-VehicleParams from_json(const ordered_json& doc, const std::string& source) {
-  if (!doc.is_object()) fail("(document)", "expected an object of vehicle parameters, got " + doc.dump(), source);
+VehicleParams from_json(const nlohmann::json& doc, const std::string& source) {
+  if (!doc.is_object()) fail("(document)", "expected an object of vehicle parameters, got " + io::brief(doc), source);
   VehicleParams p;
   std::set<std::string> known;
   visit_fields(p, [&](const char* name, double& field, const char* unit, double lo, double hi) {
     known.insert(name);
     const auto it = doc.find(name);
     if (it == doc.end()) fail(name, "missing: a vehicle file must give every field", source);
-    if (!it->is_number()) fail(name, "expected a number, got " + it->dump(), source);
+    if (!it->is_number()) fail(name, "expected a number, got " + io::brief(*it), source);
     field = it->get<double>();
     try {
       require_in_range(name, field, lo, hi, unit);
@@ -47,27 +51,13 @@ VehicleParams from_json(const ordered_json& doc, const std::string& source) {
 }  // namespace
 
 VehicleParams parse_vehicle(const std::string& json_text, const std::string& source) {
-  ordered_json doc;
-  try {
-    doc = ordered_json::parse(json_text);
-  } catch (const ordered_json::exception& e) {  // a syntax error, or a number out of range
-    throw InputError(source, std::string("malformed JSON in vehicle file: ") + e.what());
-  }
-  return from_json(doc, source);
+  // the strict reader of every input file: nesting bounded, a duplicate key refused
+  return from_json(io::parse_json_strict(json_text, "vehicle file " + source), source);
 }
 
 VehicleParams load_vehicle_file(const std::string& path) {
   // a regular file of reasonable size only (a device or pipe would be read without end)
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, "is not a regular file (a vehicle file)");
-  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > (1u << 20))
-    throw InputError(path, "is larger than 1 MB: not a vehicle file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the vehicle file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return parse_vehicle(buf.str(), path);
+  return parse_vehicle(io::read_input_file(path, "vehicle file", 1u << 20), path);
 }
 
 std::string vehicle_to_json(const VehicleParams& p, int indent) {

@@ -21,8 +21,19 @@ void append_number(std::string& line, double v, int digits) {
 }  // namespace
 
 void check_recorder_options(const RecorderOptions& options) {
-  if (!(options.output_interval_s > 0.0) || !(options.output_interval_ft >= 0.0))
-    throw InputError("output_interval", "the row interval must be > 0 s (or >= 0 ft)");
+  // a row at least every 10 us or 0.001 ft: a finer interval writes rows without end (a run
+  // of 30 s at 1e-12 s would be 3e13 rows)
+  if (!(options.output_interval_s >= 1e-5) || !std::isfinite(options.output_interval_s))
+    throw InputError("output_interval",
+                     "value " + detail::format_number(options.output_interval_s) + " s: the row interval must be at least 1e-05 s");
+  if (!(options.output_interval_ft == 0.0 ||
+        (options.output_interval_ft >= 1e-3 && std::isfinite(options.output_interval_ft))))
+    throw InputError("output_interval", "value " + detail::format_number(options.output_interval_ft) +
+                                            " ft: the row interval in feet must be 0 (unused) or at least 0.001 ft");
+  for (int k : options.channels)
+    if (k < 0 || k >= output::kChannels)
+      throw InputError("channels", "index " + std::to_string(k) + " is not a channel (0-" +
+                                       std::to_string(output::kChannels - 1) + ")");
   if (options.precision < 1 || options.precision > 17)
     throw InputError("precision", "value " + std::to_string(options.precision) +
                                       " is not a number of significant digits 1-17 (17 round-trips a double)");

@@ -171,11 +171,22 @@ std::unique_ptr<io::Hdf5Table> open_hdf5(const RunOptions& options) {
 
 // both files written and synced before either is renamed: a run's results appear together
 void write_run_files(const RunOptions& options, io::AtomicFile* csv, io::Hdf5Table* h5, const RunSummary& summary) {
-  io::AtomicFile sj((fs::path(options.out_dir) / "summary.json").string());
+  const fs::path summary_path = fs::path(options.out_dir) / "summary.json";
+  io::AtomicFile sj(summary_path.string());
   sj.stream() << summary_json_text(summary) << '\n';
   if (csv) csv->close();
   if (h5) h5->close();
   sj.close();
+  // every file written and synced; a name that a rename cannot replace (a folder) is found
+  // before any is renamed, so that no new timeseries lands beside an old summary
+  std::vector<fs::path> targets = {summary_path};
+  if (csv) targets.push_back(fs::path(options.out_dir) / "timeseries.csv");
+  if (h5) targets.push_back(fs::path(options.out_dir) / "timeseries.h5");
+  for (const fs::path& p : targets) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec))
+      throw OutputError(p.string() + ": cannot put the output file in place (a folder has its name)");
+  }
   if (csv) csv->commit();
   if (h5) h5->commit();
   sj.commit();

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "simcar/core/error.hpp"
+#include "simcar/io/files.hpp"
 #include "simcar/io/json.hpp"
 #include "simcar/params/vehicle_file.hpp"
 #include "simcar/track/inputs.hpp"
@@ -45,6 +46,18 @@ void visit_random(track::RandomSpec& r, V&& v) {
   v.seed(FieldDoc{"seed", "", "random seed (a whole number >= 0): the same seed gives the same track"}, r.seed);
   v.number(FieldDoc{"length_ft", "ft", "length generated from the track's start"}, r.length_ft, 1.0, 1e6);
   v.number(FieldDoc{"scale", "", "multiplies every amplitude"}, r.scale, 0.0, 10.0);
+  v.number(FieldDoc{"spacing_ft", "ft", "grid spacing of the generated samples (interpolated between)"}, r.spacing_ft,
+           0.05, 2.0);
+  v.number(FieldDoc{"min_wavelength_ft", "ft", "shortest generated wave (at least 4 x spacing_ft)"},
+           r.min_wavelength_ft, 0.2, 1.0e5);
+  v.number(FieldDoc{"max_wavelength_ft", "ft", "longest generated wave (at least min_wavelength_ft)"},
+           r.max_wavelength_ft, 0.2, 1.0e5);
+  v.number(FieldDoc{"taper_ft", "ft", "raised-cosine taper to zero at both ends (at most half the length)"}, r.taper_ft,
+           0.0, 5.0e5);
+  v.flag(FieldDoc{"alignment", "", "generate the alignment"}, r.alignment);
+  v.flag(FieldDoc{"profile", "", "generate the profile"}, r.profile);
+  v.flag(FieldDoc{"crosslevel", "", "generate the crosslevel"}, r.crosslevel);
+  v.flag(FieldDoc{"gauge", "", "generate the gauge"}, r.gauge);
 }
 
 // --- writing ---------------------------------------------------------------------------------
@@ -60,6 +73,7 @@ struct Writer {
   }
   void integer(const FieldDoc& f, const int& v, int, int) const { out[f.key] = v; }
   void seed(const FieldDoc& f, const std::uint64_t& v) const { out[f.key] = v; }
+  void flag(const FieldDoc& f, const bool& v) const { out[f.key] = v; }
   void text(const FieldDoc& f, const std::string& v) const { out[f.key] = v; }
   template <class E>
   void choice(const FieldDoc& f, const E& v) const {
@@ -172,6 +186,19 @@ void apply_set(json& doc, const std::string& assignment, const Reader& r) {
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set", "'" + assignment + "' is not of the form dotted.path=value");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  // a member of track.random: the random track of the file (or none yet) completed with its
+  // defaults, so that any of its fields can be set whether or not the file spells it out
+  if (path.rfind("track.random.", 0) == 0 && doc.contains("track") && doc.at("track").contains("random")) {
+    json& rj = doc.at("track").at("random");
+    if (rj.is_null() || rj.is_object()) {
+      json full = json::object();
+      track::RandomSpec spec;
+      visit_random(spec, Writer{full});
+      if (rj.is_object())
+        for (auto it = rj.begin(); it != rj.end(); ++it) full[it.key()] = *it;
+      rj = full;
+    }
+  }
   json* node = &doc;
   std::stringstream parts(path);
   std::string key, walked;
@@ -213,6 +240,10 @@ struct FieldReader {
   void seed(const FieldDoc& f, std::uint64_t& v) const {
     if (!at(f).is_number_unsigned()) r.fail(path(f), "expected a whole number >= 0");
     v = at(f).get<std::uint64_t>();
+  }
+  void flag(const FieldDoc& f, bool& v) const {
+    if (!at(f).is_boolean()) r.fail(path(f), "expected true or false, got " + io::brief(at(f)));
+    v = at(f).get<bool>();
   }
   void text(const FieldDoc& f, std::string& v) const { v = r.text(at(f), path(f)); }
   template <class E>
@@ -257,12 +288,16 @@ struct FieldReader {
       v.reset();
       return;
     }
-    if (!rj.is_object()) r.fail(path(f), "expected an object {fra_class, seed, length_ft, scale} or null");
+    if (!rj.is_object()) r.fail(path(f), "expected an object of random-track fields (fra_class, seed, length_ft, scale, ...) or null");
     track::RandomSpec spec;
     json given = json::object();
     visit_random(spec, Writer{given});  // the defaults, then what the file gives
     for (auto it = rj.begin(); it != rj.end(); ++it) {
-      if (!given.contains(it.key())) r.fail(path(f) + "." + it.key(), "unknown key (fra_class, seed, length_ft, scale)");
+      if (!given.contains(it.key())) {
+        std::string keys;
+        for (auto k = given.begin(); k != given.end(); ++k) keys += (keys.empty() ? "" : ", ") + k.key();
+        r.fail(path(f) + "." + it.key(), "unknown key (" + keys + ")");
+      }
       given[it.key()] = *it;
     }
     visit_random(spec, FieldReader{r, given, path(f) + "."});
@@ -324,18 +359,39 @@ json with_vehicle_file(json user, const std::string& source) {
   return user;
 }
 
-// "track.geometry_file": resolved relative to the scenario's folder; the analytic layout it
-// replaces may not be given beside it (an error naming both fields)
+// "track.geometry_file" replaces the analytic layout: these fields take the values below (the
+// file's design columns give the curve and its cant; no jointed lead-in or perturbed rails), and
+// may not be given beside it by the scenario file (other than at their defaults or at these
+// values, as the document of a whole scenario, to_json_string's, gives them) nor by --set
+const char* const kReplacedByGeometryFile[] = {
+    "curve_deg",      "superelevation_in",     "balance_speed_mph", "gauge_max_in",  "crosslevel_cusp_in",
+    "sine_double_amplitude_in", "segments", "curve_start_ft", "spiral_in_ft", "curve_length_ft",
+    "spiral_out_ft", "lead_in_rail_lengths", "perturbed_rail_lengths"};
+
+// the values a geometry file gives the fields it replaces (track's `t`, gauge_min_in as given)
+json geometry_file_layout(const json& t) {
+  json forced = {{"curve_deg", 0.0},           {"superelevation_in", 0.0},    {"balance_speed_mph", nullptr},
+                 {"lead_in_rail_lengths", 0}, {"perturbed_rail_lengths", 0}};
+  const json& gauge = t.contains("gauge_min_in") ? t.at("gauge_min_in") : json(TrackScenario{}.gauge_min_in);
+  if (gauge.is_number()) forced["gauge_max_in"] = gauge;  // otherwise from_json names gauge_min_in
+  return forced;
+}
+
+bool has_geometry_file(const json& t) {
+  return t.is_object() && t.contains("geometry_file") && t.at("geometry_file").is_string() &&
+         !t.at("geometry_file").get<std::string>().empty();
+}
+
+// a scenario file's track.geometry_file: resolved relative to the scenario's folder; the analytic
+// layout it replaces may not be given beside it (an error naming both fields)
 json with_geometry_file(json user, const std::string& source) {
   if (!user.is_object() || !user.contains("track") || !user.at("track").is_object()) return user;
   json& t = user.at("track");
-  if (!t.contains("geometry_file") || !t.at("geometry_file").is_string() ||
-      t.at("geometry_file").get<std::string>().empty())
-    return user;
-  for (const char* k : {"curve_deg", "superelevation_in", "balance_speed_mph", "gauge_max_in", "crosslevel_cusp_in",
-                        "sine_double_amplitude_in", "segments", "curve_start_ft", "spiral_in_ft", "curve_length_ft",
-                        "spiral_out_ft"})
-    if (t.contains(k))
+  if (!has_geometry_file(t)) return user;
+  static const json defaults = to_json(Scenario{}).at("track");
+  const json forced = geometry_file_layout(t);
+  for (const char* k : kReplacedByGeometryFile)
+    if (t.contains(k) && t.at(k) != defaults.at(k) && !(forced.contains(k) && t.at(k) == forced.at(k)))
       throw InputError("track.geometry_file", std::string("a geometry file replaces the analytic track, so track.") + k +
                                                   " may not be given beside it (in " + source + ")");
   std::filesystem::path file(t.at("geometry_file").get<std::string>());
@@ -344,13 +400,36 @@ json with_geometry_file(json user, const std::string& source) {
     if (std::filesystem::is_regular_file(source, ec)) file = std::filesystem::path(source).parent_path() / file;
   }
   t["geometry_file"] = file.string();
-  t["curve_deg"] = 0.0;  // the file's design columns give the curve and its cant
-  t["superelevation_in"] = 0.0;
-  t["balance_speed_mph"] = nullptr;
-  t["gauge_max_in"] = t.value("gauge_min_in", TrackScenario{}.gauge_min_in);
-  t["lead_in_rail_lengths"] = 0;
-  t["perturbed_rail_lengths"] = 0;
   return user;
+}
+
+// after the --set list: with a geometry file (the file's, or one set on the command line, a path
+// relative to the working folder) the fields it replaces take its layout's values; a --set of
+// one of them would be ignored, so it is refused, and so is a --set geometry file beside a
+// scenario file's own analytic layout
+void apply_geometry_file(json& doc, const json& user, const std::vector<std::string>& sets) {
+  json& t = doc.at("track");
+  if (!has_geometry_file(t)) return;
+  bool file_from_set = false;
+  for (const auto& a : sets) {
+    const std::string path = a.substr(0, a.find('='));
+    if (path == "track.geometry_file") file_from_set = true;
+    for (const char* k : kReplacedByGeometryFile)
+      if (path == std::string("track.") + k)
+        throw InputError("--set " + path, "the scenario's track.geometry_file replaces the analytic track, so " + path +
+                                              " has no effect beside it");
+  }
+  const json forced = geometry_file_layout(t);
+  if (file_from_set && user.is_object() && user.contains("track") && user.at("track").is_object()) {
+    static const json defaults = to_json(Scenario{}).at("track");
+    const json& ut = user.at("track");
+    for (const char* k : kReplacedByGeometryFile)
+      if (ut.contains(k) && ut.at(k) != defaults.at(k) && !(forced.contains(k) && ut.at(k) == forced.at(k)))
+        throw InputError("--set track.geometry_file", std::string("a geometry file replaces the analytic track, and "
+                                                                  "the scenario file gives track.") +
+                                                          k + ": give the file in a scenario without the analytic layout");
+  }
+  for (auto it = forced.begin(); it != forced.end(); ++it) t[it.key()] = *it;
 }
 
 // "wheel_rail.wheel_profile_file", "wheel_rail.rail_profile_file": resolved relative to the
@@ -375,12 +454,14 @@ json with_profile_files(json user, const std::string& source) {
 const char* const kReplacedBySegments[] = {"gauge_max_in", "crosslevel_cusp_in", "sine_double_amplitude_in",
                                            "lead_in_rail_lengths", "perturbed_rail_lengths"};
 void check_segments_alone(const json& user, const std::vector<std::string>& sets, const std::string& source) {
+  bool file_segments = false;  // the file gives a layout
   if (user.is_object() && user.contains("track") && user.at("track").is_object()) {
     const json& t = user.at("track");
     // a value equal to the default is the document of a whole scenario (to_json_string's), not a
     // layout given twice
     static const json defaults = to_json(Scenario{}).at("track");
-    if (t.contains("segments") && t.at("segments").is_array() && !t.at("segments").empty())
+    file_segments = t.contains("segments") && t.at("segments").is_array() && !t.at("segments").empty();
+    if (file_segments)
       for (const char* k : kReplacedBySegments)
         if (t.contains(k) && t.at(k) != defaults.at(k))
           throw InputError("track.segments", std::string("an explicit layout replaces the analytic track, so track.") +
@@ -398,6 +479,9 @@ void check_segments_alone(const json& user, const std::vector<std::string>& sets
   if (segments && !other.empty())
     throw InputError("--set track.segments", "an explicit layout replaces the analytic track, so " + other +
                                                  " may not be set beside it");
+  if (file_segments && !segments && !other.empty())  // it would be ignored
+    throw InputError("--set " + other, "the scenario's track.segments replace the analytic track, so " + other +
+                                           " has no effect beside them (set the segments instead)");
 }
 
 // a file without a name is named after itself (not the sample's "sample"); without a
@@ -418,6 +502,7 @@ Scenario parse_document(const json& given, const std::string& source, const std:
   json doc = to_json(Scenario{});
   overlay(doc, user, "", r);
   for (const auto& a : sets) apply_set(doc, a, Reader{"--set " + a});
+  apply_geometry_file(doc, user, sets);
   return from_json(doc, r);
 }
 
@@ -447,6 +532,9 @@ struct SchemaWriter {
   }
   void seed(const FieldDoc& f, const std::uint64_t& v) const {
     props[f.key] = {{"type", "integer"}, {"minimum", 0}, {"default", v}, {"description", described(f)}};
+  }
+  void flag(const FieldDoc& f, const bool& v) const {
+    props[f.key] = {{"type", "boolean"}, {"default", v}, {"description", described(f)}};
   }
   void text(const FieldDoc& f, const std::string& v) const {
     props[f.key] = {{"type", "string"}, {"default", v}, {"description", described(f)}};
@@ -536,13 +624,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& sets) {
   if (path.empty()) return parse_document(json::object(), "(default scenario)", sets);
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a scenario file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the scenario file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return parse_scenario(buf.str(), path, sets);
+  // the path names the run (its stem) and the files beside it in summary.json, which is UTF-8
+  try {
+    (void)json(path).dump();
+  } catch (const json::exception&) {
+    throw InputError(path, "the scenario file's path is not valid UTF-8 text: rename the file or its folder");
+  }
+  return parse_scenario(io::read_input_file(path, "scenario file", std::uintmax_t{64} << 20), path, sets);
 }
 
 std::string to_json_string(const Scenario& s, int indent) { return to_json(s).dump(indent); }

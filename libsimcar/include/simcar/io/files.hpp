@@ -3,10 +3,16 @@
 /// Output files written whole or not at all: under a temporary name (path + ".tmp"), renamed
 /// into place when complete. A failure (or a kill) leaves no file under the final name.
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 
 namespace simcar::io {
+
+/// The whole of an input file (`what` names its kind in errors: "scenario file"). Refuses
+/// (InputError naming the path) a folder, a device or pipe (which could be read without end),
+/// a file larger than `max_bytes`, and a file that cannot be opened.
+std::string read_input_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes);
 
 /// Writes `content` to `path` whole. Throws OutputError naming the path and the reason when it
 /// cannot.

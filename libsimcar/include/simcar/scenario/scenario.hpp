@@ -149,7 +149,7 @@ void visit_fields(WheelRailLawScenario& w, V&& v) {
          w.wheel_profile_file);
   v.text(FieldDoc{"rail_profile_file", "", "law = profile: a rail profile CSV (y_in,z_in), relative to the scenario; empty: the shipped 132RE rail (examples/profiles/rail-132re.csv, built in: the report's 132 lb rail)"},
          w.rail_profile_file);
-  v.number(FieldDoc{"rail_cant", "", "law = profile: tangent of the rails' inward cant (0.025 = 1:40; 0 upright)"}, w.rail_cant, 0.0, 0.2);
+  v.number(FieldDoc{"rail_cant", "", "law = profile: tangent of the rails' inward cant (0.025 = 1:40; 0 upright; at most 0.1 = 1:10)"}, w.rail_cant, 0.0, 0.1);
 }
 
 template <class V>
