@@ -19,3 +19,11 @@ grep -q "No space left on device" <<<"$out" || { echo "no system reason in the m
 [[ ! -e "$dir/run/timeseries.csv" && ! -e "$dir/run/timeseries.csv.tmp" ]] || { echo "a time series was left"; exit 1; }
 grep -q stale "$dir/run/summary.json" || { echo "the previous summary was replaced by a partial one"; exit 1; }
 echo "full disk: exit 6, nothing new left"
+# The same in HDF5: HDF5 keeps a file whose close failed open, and its clean-up at exit crashed
+# on it (SIGSEGV, exit 139, after the error was printed)
+mkdir "$dir/h5"
+out=$("$simcar" run --format hdf5 --out "$dir/h5" 2>&1 >/dev/null); rc=$?
+echo "$out"
+[[ $rc -eq 6 ]] || { echo "hdf5: exit $rc, expected 6"; exit 1; }
+[[ -z "$(ls -A "$dir/h5")" ]] || { echo "hdf5: files were left: $(ls -A "$dir/h5")"; exit 1; }
+echo "full disk, hdf5: exit 6, nothing left"

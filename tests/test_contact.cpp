@@ -5,9 +5,11 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <clocale>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <locale>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -712,4 +714,97 @@ TEST_CASE("a shared contact table is the table of its inputs, built once", "[con
   rough.window_in = 0.06;
   CHECK(shared_contact_table(load_profile(kProfiles + "/wheel-aar1b-new.csv", ProfileKind::wheel, rough), rail,
                              setup) != a);
+}
+
+TEST_CASE("the tread/flange split lands on the flange, not across a hollow worn tread", "[contact][geometry]") {
+  // AAR-1B worn on 136RE: at 1:30 and 1:20 cant the contact first jumps across the hollow tread
+  // (over an inch, landing at 7 deg) and only later onto the flange (at 75 deg); the split was put
+  // at the larger jump, the tread's, and the "flange" slot then held the tread (flange contact at
+  // 0.0006 in at 1:30, so a false flange climb). Flange contact comes at about 0.41 in at every cant.
+  const Profile worn = load_profile(kProfiles + "/wheel-aar1b-worn.csv", ProfileKind::wheel);
+  const Profile rail = load_profile(kProfiles + "/rail-136re.csv", ProfileKind::rail);
+  for (double n : {20.0, 30.0, 40.0}) {
+    INFO("cant 1:" << n);
+    ContactSetup s;
+    s.rail_cant = 1.0 / n;
+    const ContactTable t = build_contact_table(worn, rail, s);
+    CHECK(t.flange_contact_y() == Approx(0.41).margin(0.02));
+    CHECK(t.wheel_split_y() < -0.9);  // in the throat, by the flange (the tread jump's middle lies at +0.37 in)
+  }
+}
+
+TEST_CASE("contact tables of tight gauges, steep cants and flangeless wheels: built or refused by name",
+          "[contact][geometry]") {
+  const Profile wheel = load_profile(kProfiles + "/wheel-aar1b-new.csv", ProfileKind::wheel);
+  const Profile worn = load_profile(kProfiles + "/wheel-aar1b-worn.csv", ProfileKind::wheel);
+  const Profile rail = load_profile(kProfiles + "/rail-132re.csv", ProfileKind::rail);
+  // a slot whose contact normal leans past 89 deg (the head's side, a slot that does not touch)
+  // once stopped the whole table with a Hertz error (a negative curvature)
+  ContactSetup s;
+  s.rail_cant = 1.0 / 20.0;
+  s.gauge_in = 56.0;
+  CHECK_NOTHROW(build_contact_table(wheel, rail, s));
+  s.gauge_in = 56.5;
+  CHECK_NOTHROW(build_contact_table(worn, rail, s));
+  // a gauge the wheelset does not fit: both flanges touch with it centred
+  s.gauge_in = 55.0;
+  CHECK_THROWS_WITH(build_contact_table(wheel, rail, s), Catch::Contains("does not fit the gauge"));
+  // a wheel without a flange: a table, but no profile law (its overlap counts from the flange)
+  std::vector<double> y, z;
+  for (double v = -2.5; v <= 3.0 + 1e-9; v += 0.01) y.push_back(v), z.push_back(-0.05 * v);
+  const ContactTable cone = build_contact_table(make_profile("flangeless", ProfileKind::wheel, y, z), rail);
+  CHECK_FALSE(std::isfinite(cone.flange_contact_y()));
+  ProfileLawParams p;
+  p.nominal_semi_clearance_in = 0.325;
+  CHECK_THROWS_WITH(make_profile_law(std::make_shared<const ContactTable>(cone), p),
+                    Catch::Contains("flangeless") && Catch::Contains("does not touch"));
+}
+
+TEST_CASE("profile loader: a straight profile stepping back is out of order, not crossing itself far away",
+          "[contact][profile]") {
+  // collinear pieces of a straight line far apart once counted as crossing (an orientation of 0
+  // taken for a change of side), and the message named the profile's first line
+  std::string text = points_csv(-1.0, 1.0, 0.0, -0.05);
+  text += "0.99,-0.0495\n";  // one step back along the same line, on the file's last line
+  try {
+    parse(text);
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    INFO(what);
+    CHECK(what.find("y must increase strictly") != std::string::npos);
+    CHECK(what.find("t.csv:2:") == std::string::npos);
+  }
+}
+
+TEST_CASE("numbers read and written whatever the program's locale", "[contact][profile]") {
+  // a program that sets a locale with a decimal comma (a Qt program does) once made the shipped
+  // profiles unreadable and the contact CSV's numbers "1,5"
+  struct Comma : std::numpunct<char> {
+    char do_decimal_point() const override { return ','; }
+  };
+  const std::locale before = std::locale::global(std::locale(std::locale::classic(), new Comma));
+  const char* c_before = std::setlocale(LC_NUMERIC, nullptr);
+  const std::string saved = c_before ? c_before : "C";
+  const bool comma_c = std::setlocale(LC_NUMERIC, "de_DE.UTF-8") != nullptr;  // where installed
+  std::string csv, number;
+  bool loaded = false;
+  try {
+    const ContactTable t = build_contact_table(shipped_profile(ShippedProfile::wheel_aar1b_new),
+                                               shipped_profile(ShippedProfile::rail_132re));
+    loaded = true;
+    csv = contact_table_csv(t);
+    number = detail::format_number(0.5);
+  } catch (...) {
+  }
+  std::setlocale(LC_NUMERIC, saved.c_str());
+  std::locale::global(before);
+  INFO("C locale with a decimal comma: " << (comma_c ? "yes" : "not installed"));
+  CHECK(loaded);
+  CHECK(number == "0.5");
+  std::istringstream lines(csv);
+  std::string header, row;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  CHECK(std::count(row.begin(), row.end(), ',') == std::count(header.begin(), header.end(), ','));
 }

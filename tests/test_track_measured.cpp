@@ -173,6 +173,10 @@ TEST_CASE("geometry file errors name the file, the line, the column and the valu
                                                                    Catch::Contains("at most 10 ft"));
   CHECK(message_of(h + ok_row + "10,1,0,56.5,0,0,0\n") == "no error");  // 10 ft is allowed
   CHECK_THAT(message_of(h + ok_row + "0.005,1,0,56.5,0,0,0\n"), Catch::Contains("at least 0.01 ft"));
+  // the limits hold up to the rounding of the decimal text: 130.31 - 130.3 and 130.3 - 120.3 are
+  // a hair below 0.01 and above 10 in binary, and were refused
+  CHECK(message_of(h + "130.3,1,0,56.5,0,0,0\n130.31,1,0,56.5,0,0,0\n") == "no error");
+  CHECK(message_of(h + "120.3,1,0,56.5,0,0,0\n130.3,1,0,56.5,0,0,0\n") == "no error");
   CHECK_THAT(message_of(h + ok_row + "1,1,0,60.25,0,0,0\n"), Catch::Contains("t.csv:3:gauge_in") &&
                                                                  Catch::Contains("value 60.25 in") &&
                                                                  Catch::Contains("[54, 60] in"));

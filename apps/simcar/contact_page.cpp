@@ -1,6 +1,7 @@
 // The contact page: see contact_page.hpp.
 #include "contact_page.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -32,7 +33,8 @@ std::string contact_page_html(const contact::ContactTable& t, const std::string&
     rows["wheel_y_right"].push_back(rr.wheel_y);
   }
   const contact::ContactSetup& s = t.setup();
-  nlohmann::json data = {{"rows", rows}, {"flange_contact_y", t.flange_contact_y()}};
+  const bool flange = std::isfinite(t.flange_contact_y());
+  nlohmann::json data = {{"rows", rows}, {"flange_contact_y", flange ? nlohmann::json(t.flange_contact_y()) : nullptr}};
   const std::string payload = script_safe(data.dump());
   std::ostringstream h;
   h.precision(4);
@@ -43,9 +45,10 @@ std::string contact_page_html(const contact::ContactTable& t, const std::string&
     << version_string() << ". Gauge " << s.gauge_in << " in (measured " << s.gauge_depth_in
     << " in below the top of rail), rail cant " << s.rail_cant << ", back-to-back " << s.back_to_back_in
     << " in, wheel radius " << s.wheel_radius_in << " in at the tape line. The rigid wheelset shifted laterally by y "
-    << "(+ toward the left rail), " << t.rows().size() << " rows; the flange first touches at y = "
-    << t.flange_contact_y() << " in, and its steepest angle is " << units::rad_to_deg(t.flange_max_angle())
-    << " deg. Each wheel's primary contact (where the gap is smallest); the columns of contact.csv give every "
+    << "(+ toward the left rail), " << t.rows().size() << " rows; "
+    << (flange ? "the flange first touches at y = " : "the flange does not touch within the table's reach, up to y = ")
+    << (flange ? t.flange_contact_y() : t.rows().back().axle_y) << " in, and the wheel's steepest angle is "
+    << units::rad_to_deg(t.flange_max_angle()) << " deg. Each wheel's primary contact (where the gap is smallest); the columns of contact.csv give every "
        "slot and the Hertz constants.</p>\n<div id=\"plots\"></div>\n<script>window.SIMCAR_CONTACT="
     << payload << ";</script>\n" << page_scripts_html(page_scripts::kContactPageJs) << "</body></html>\n";
   return h.str();

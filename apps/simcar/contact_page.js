@@ -10,7 +10,8 @@
     const R = D.rows;
     const pts = (key) => R.y.map((y, i) => [y, R[key][i]]);
     const yf = D.flange_contact_y;
-    const note = `the flange first touches at y = ±${Number(yf).toPrecision(4)} in`;
+    const note = yf === null ? 'the flange does not touch within the table\'s reach'
+                             : `the flange first touches at y = ±${Number(yf).toPrecision(4)} in`;
     const plot = (title, y, series) => P.plot(box, {title, x: 'lateral shift y, in', y, readout: 'x', note, series});
     plot('Rolling-radius difference, left less right', 'delta r, in', [{name: 'delta r', points: pts('delta_r')}]);
     plot('Contact angles', 'contact angle, deg',

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "simcar/core/error.hpp"
+#include "simcar/core/units.hpp"
 
 namespace simcar::contact {
 
@@ -213,8 +214,12 @@ struct Geometry {
     return true;
   }
 
-  ContactPoint point(double q, double phi, const MinGap& m, double g0) const {
-    ContactPoint p;
+  // the contact point of a slot's closest approach `m`; false where its contact normal leans
+  // past 89 deg from the axle's vertical (the rail head's side below its widest point, which a
+  // wheel above the rail cannot reach: it happens only for a slot that does not touch at that
+  // shift, and Hertz's longitudinal curvature, cos(angle - roll)/(2 r), would be negative)
+  bool point(double q, double phi, const MinGap& m, double g0, ContactPoint& p) const {
+    p = ContactPoint{};
     p.gap = std::max(0.0, m.gap - g0);
     p.wheel_y = m.wheel_y;
     const ProfilePoint w = wheel.at(m.wheel_y);
@@ -225,6 +230,7 @@ struct Geometry {
     const ProfilePoint r = rail.at(p.rail_y);
     p.angle = std::atan(r.slope) + cant;
     p.sin_axle_angle = std::sin(p.angle - phi);
+    if (!(std::cos(p.angle - phi) > std::cos(89.0 * units::pi / 180.0))) return false;
     // principal relative curvatures (Johnson §4.2, A and B are half the curvature sums): along
     // the track the wheel's cos(gamma)/r (surface of revolution, gamma the angle to the axle)
     // and the straight rail's 0; across, the convexities of both profiles
@@ -241,7 +247,7 @@ struct Geometry {
     p.c11 = k.c11;
     p.c22 = k.c22;
     p.c23 = k.c23;
-    return p;
+    return true;
   }
 };
 
@@ -324,6 +330,11 @@ ContactTable::ContactTable(ContactSetup setup, std::vector<ContactRow> rows, dou
     }
     break;
   }
+  if (flange_contact_y_ <= 0.0)  // both flanges on their rails with the wheelset centred: no play
+    throw InputError("contact", "the wheelset does not fit the gauge: its flanges touch both rails with the wheelset "
+                                "centred (gauge " + detail::format_number(setup_.gauge_in) +
+                                    " in is too tight for this wheel and rail, back-to-back " +
+                                    detail::format_number(setup_.back_to_back_in) + " in)");
 }
 
 namespace {
@@ -503,12 +514,15 @@ ContactTable build_contact_table(const Profile& wheel, const Profile& rail, cons
   const std::size_t lo = half - reach, hi = half + reach;
   for (std::size_t j = lo; j <= hi; ++j) rc[j].height = g0[half] - g0[j];
   // the tread/flange split: the middle of the largest jump of the left contact across the
-  // wheel as yc grows from 0; else where the wheel's slope angle reaches 0.6 rad
+  // wheel as yc grows from 0 that lands where the wheel's slope angle is 0.35 rad (20 deg) or
+  // more (the flange's root or face: a hollow worn tread's contact also jumps across the tread,
+  // by over an inch on AAR-1B worn at 1:30 cant, but lands at 7 deg; the jumps onto the shipped
+  // flanges land at 63-75 deg); else where the wheel's slope angle reaches 0.6 rad
   double split = wheel.y_min();
   double jump = 0.0;
   for (std::size_t j = half; j < hi; ++j) {
     const double d = std::fabs(contact_y_left[j + 1] - contact_y_left[j]);
-    if (d > jump) {
+    if (d > jump && std::atan(-wheel.at(contact_y_left[j + 1]).slope) >= 0.35) {
       jump = d;
       split = 0.5 * (contact_y_left[j + 1] + contact_y_left[j]);
     }
@@ -536,10 +550,11 @@ ContactTable build_contact_table(const Profile& wheel, const Profile& rail, cons
       const double side_g0 = std::min(t.gap, f.gap);
       if (!std::isfinite(t.gap))
         throw InputError("contact", "the wheel's tread is off the rail at y = " + num(rc[j].y));
-      rc[j].point[side][tread] = g.point(q, phi, t, side_g0);
-      if (std::isfinite(f.gap)) {
-        rc[j].point[side][flange] = g.point(q, phi, f, side_g0);
-      } else {  // no flange part over the rail: a copy of the tread that never touches
+      if (!g.point(q, phi, t, side_g0, rc[j].point[side][tread]))
+        throw InputError("contact", "the wheel's tread meets the rail's side below its head at y = " + num(rc[j].y));
+      if (!(std::isfinite(f.gap) && g.point(q, phi, f, side_g0, rc[j].point[side][flange]))) {
+        // no flange part over the rail, or only past the rail head's side: a copy of the tread
+        // that never touches
         rc[j].point[side][flange] = rc[j].point[side][tread];
         rc[j].point[side][flange].gap = 1.0;
       }
@@ -565,6 +580,7 @@ ContactTable build_contact_table(const Profile& wheel, const Profile& rail, cons
 
 std::string contact_table_csv(const ContactTable& table) {
   std::ostringstream o;
+  o.imbue(std::locale::classic());  // a CSV file: "0.5" whatever the program's locale
   o.precision(9);
   o << "y_in,delta_r_in,contact_angle_left_rad,contact_angle_right_rad,roll_rad,height_in,rail_level_y_in,"
        "wheel_y_left_in,rail_y_left_in,contact_lateral_left_in,radius_left_in,flange_gap_left_in,"

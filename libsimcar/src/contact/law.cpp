@@ -26,6 +26,11 @@ void validate(const ProfileLawParams& p) {
 ProfileLaw make_profile_law(std::shared_ptr<const ContactTable> table, const ProfileLawParams& params) {
   if (!table) throw InputError("profile_law.table", "no contact table given");
   validate(params);
+  // the flange's overlap (the derailment measures' climb) is counted from where it first touches
+  if (!std::isfinite(table->flange_contact_y()))
+    throw InputError(table->wheel_source(), "the wheel's flange does not touch the rail within the contact table's "
+                                            "reach (a wheel profile without a flange, or a gauge too wide for the "
+                                            "table): the profile law needs a flange");
   ProfileLaw law;
   law.table = std::move(table);
   law.params = params;

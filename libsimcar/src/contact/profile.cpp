@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "simcar/core/error.hpp"
+#include "simcar/io/files.hpp"
 
 namespace simcar::contact {
 
@@ -21,7 +23,10 @@ std::string where(const std::string& source, const std::vector<int>& lines, std:
   return source + ":" + std::to_string(line);
 }
 
-// Segments p0-p1 and q0-q1 cross (proper intersection or touching), by orientation tests.
+// Segments p0-p1 and q0-q1 cross (proper intersection or touching), by orientation tests: a
+// proper crossing has each segment's ends strictly on both sides of the other's line; an end
+// on the other's line (orientation 0) counts only where it lies on that segment itself (two
+// collinear pieces of a straight tread far apart do not cross)
 bool segments_cross(double ax, double ay, double bx, double by, double cx, double cy, double dx, double dy) {
   auto orient = [](double px, double py, double qx, double qy, double rx, double ry) {
     const double v = (qx - px) * (ry - py) - (qy - py) * (rx - px);
@@ -32,7 +37,7 @@ bool segments_cross(double ax, double ay, double bx, double by, double cx, doubl
   };
   const int o1 = orient(ax, ay, bx, by, cx, cy), o2 = orient(ax, ay, bx, by, dx, dy);
   const int o3 = orient(cx, cy, dx, dy, ax, ay), o4 = orient(cx, cy, dx, dy, bx, by);
-  if (o1 != o2 && o3 != o4) return true;
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
   if (o1 == 0 && on_segment(ax, ay, bx, by, cx, cy)) return true;
   if (o2 == 0 && on_segment(ax, ay, bx, by, dx, dy)) return true;
   if (o3 == 0 && on_segment(cx, cy, dx, dy, ax, ay)) return true;
@@ -78,16 +83,19 @@ void check_points(const std::string& source, ProfileKind kind, const std::vector
   // polyline crosses itself, which is the more useful message
   for (std::size_t i = 1; i < y.size(); ++i) {
     if (y[i] > y[i - 1]) continue;
-    for (std::size_t a = 0; a + 1 < y.size(); ++a)
+    // the pairwise scan is quadratic: up to 20,000 points (0.4 s), beyond them only the order
+    for (std::size_t a = 0; y.size() <= 20000 && a + 1 < y.size(); ++a)
       for (std::size_t b = a + 2; b + 1 < y.size(); ++b)
         if (segments_cross(y[a], z[a], y[a + 1], z[a + 1], y[b], z[b], y[b + 1], z[b + 1]))
           throw InputError(where(source, lines, b),
                            "the profile crosses itself: the segment from this line to the next crosses the one "
                            "starting at " +
                                where(source, lines, a));
-    throw InputError(where(source, lines, i), "y must increase strictly from point to point: y = " + num(y[i]) +
-                                                  " follows y = " + num(y[i - 1]) +
-                                                  " (a wheel profile must stop before the flange back turns vertical)");
+    throw InputError(where(source, lines, i),
+                     "y must increase strictly from point to point: y = " + num(y[i]) + " follows y = " +
+                         num(y[i - 1]) +
+                         (kind == ProfileKind::wheel ? " (a wheel profile must stop before the flange back turns vertical)"
+                                                     : " (a rail profile must stop before the head's sides turn vertical)"));
   }
   for (std::size_t i = 1; i < y.size(); ++i)
     if (y[i] - y[i - 1] > limits.max_spacing_in)
@@ -245,10 +253,11 @@ Profile read_profile(std::istream& in, const std::string& source, ProfileKind ki
     for (int k = 0; k < 2; ++k) {
       const std::string& s = fields[static_cast<std::size_t>(k)];
       if (s.empty()) throw InputError(here, std::string("the ") + (k == 0 ? "y_in" : "z_in") + " value is missing");
-      char* end = nullptr;
-      errno = 0;
-      v[k] = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end != '\0' || errno == ERANGE)
+      // from_chars, not strtod: a '.' decimal point whatever the program's locale (a leading '+'
+      // allowed, as strtod did)
+      const char* b = s.data() + (s[0] == '+' ? 1 : 0);
+      const auto r = std::from_chars(b, s.data() + s.size(), v[k]);
+      if (r.ec != std::errc() || r.ptr != s.data() + s.size() || b == s.data() + s.size())
         throw InputError(here, std::string("the ") + (k == 0 ? "y_in" : "z_in") + " value '" + s + "' is not a number");
       if (!std::isfinite(v[k]))
         throw InputError(
@@ -265,8 +274,7 @@ Profile read_profile(std::istream& in, const std::string& source, ProfileKind ki
 
 Profile load_profile(const std::string& path, ProfileKind kind, const SmoothingOptions& smoothing,
                      const ProfileLimits& limits) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the profile file");
+  std::istringstream in(io::read_input_file(path, "profile file", std::uintmax_t{16} << 20));
   return read_profile(in, path, kind, smoothing, limits);
 }
 

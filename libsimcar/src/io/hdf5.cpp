@@ -82,6 +82,12 @@ class Table final : public Hdf5Table {
 
  private:
   void create(const std::vector<Hdf5Column>& columns) {
+    // A file whose close failed (a full disk) stays open inside HDF5, and HDF5's own clean-up
+    // at exit then crashed closing it (SIGSEGV after the OutputError was reported): that
+    // clean-up is left out, every file being closed here (release). It must be asked before
+    // HDF5 starts; in a program that started HDF5 already the call fails and changes nothing.
+    static const bool no_atexit = H5dont_atexit() >= 0;
+    (void)no_atexit;
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become OutputError, not a stack on stderr
     file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file_ < 0) fail("cannot create the output file");
@@ -144,6 +150,9 @@ class Table final : public Hdf5Table {
     bool ok = true;
     for (hid_t ds : datasets_) ok = H5Dclose(ds) >= 0 && ok;
     datasets_.clear();
+    // a close that fails leaves the file open inside HDF5, and any later attempt to close it
+    // (H5Idec_ref, or the library's clean-up at exit) crashes in H5F__close_cb (Debian 12's HDF5
+    // 1.10.8): the identifier is dropped and the handle left to the process's end
     if (file_ >= 0) ok = H5Fclose(file_) >= 0 && ok;
     file_ = -1;
     return ok;

@@ -132,15 +132,18 @@ struct TrackCsvReader::Impl {
     const double d = v[c_distance];
     if (rows > 0) {
       const double step = d - previous;
+      // the limits hold up to the rounding of the distances' decimal text (130.31 - 130.3 is
+      // 0.00999999999999 in binary)
+      const double slack = 1e-9 * std::max(1.0, std::fabs(d));
       if (!(step > 0.0))
         fail("distance_ft", "value " + simcar::detail::format_number(d) +
                                 " ft does not increase from the previous row's " +
                                 simcar::detail::format_number(previous) + " ft: distance must increase strictly");
-      if (step > max_gap_ft)
+      if (step > max_gap_ft + slack)
         fail("distance_ft", "value " + simcar::detail::format_number(d) + " ft leaves a gap of " +
                                 simcar::detail::format_number(step) + " ft after the previous row: at most " +
                                 simcar::detail::format_number(max_gap_ft) + " ft allowed");
-      if (step < min_spacing_ft)
+      if (step < min_spacing_ft - slack)
         fail("distance_ft", "value " + simcar::detail::format_number(d) + " ft is only " +
                                 simcar::detail::format_number(step) + " ft after the previous row: rows at least " +
                                 simcar::detail::format_number(min_spacing_ft) + " ft apart are required");

@@ -381,8 +381,9 @@ void format_to(std::string& out, double v, int decimals) {
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     out.append(buf, r.ptr);
   } else {
-    const int n = std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    std::string_view t(buf, static_cast<std::size_t>(n));
+    // to_chars, not printf: "0.5" whatever the program's locale
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+    std::string_view t(buf, static_cast<std::size_t>(r.ptr - buf));
     if (t.find('.') != std::string_view::npos) {  // no trailing zeros
       while (t.back() == '0') t.remove_suffix(1);
       if (t.back() == '.') t.remove_suffix(1);

@@ -4,6 +4,7 @@
 /// what is allowed, so that a user can fix an input without reading the source.
 
 #include <cmath>
+#include <locale>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -40,6 +41,7 @@ class NumericalError : public std::runtime_error {
 namespace detail {
 inline std::string format_number(double v) {
   std::ostringstream s;
+  s.imbue(std::locale::classic());  // "0.5" whatever the program's locale
   s.precision(10);
   s << v;
   return s.str();
