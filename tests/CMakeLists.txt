@@ -52,7 +52,7 @@ if(TARGET simcar_cli)
   add_test(NAME app.version COMMAND simcar_cli --version)
   # the command line (CLI11): every command's --help, `simcar version`, --out=DIR; the usage
   # errors (misspelt options with a suggestion, extra arguments) are cases of tests/bad_inputs
-  foreach(case help version out_equals)
+  foreach(case help version out_equals failed_run)
     add_test(NAME app.cli_${case} COMMAND ${CMAKE_COMMAND} -DSIMCAR=$<TARGET_FILE:simcar_cli> -DCASE=${case}
              -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
   endforeach()

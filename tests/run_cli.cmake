@@ -7,6 +7,7 @@ cmake_minimum_required(VERSION 3.16)
 #   precision  `run --precision 3`: every number of timeseries.csv has at most 3 significant digits,
 #              and some have 3 (needs RunOptions::precision honoured by the recorder); `study
 #              --precision 4` writes its runs so, and a resume at another precision reruns them
+#   failed_run a failed run prints the measures before the failure and names the full model
 function(simcar_cli)
   execute_process(COMMAND "${SIMCAR}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   set(rc "${rc}" PARENT_SCOPE)
@@ -96,6 +97,14 @@ elseif(CASE STREQUAL "precision")
   expect("a merge at the part's precision" rc EQUAL 0)
   simcar_cli(study "${OUT_DIR}/study.json" --precision 18 --out "${OUT_DIR}/study")
   expect("simcar study --precision 18 is refused, naming the option" rc EQUAL 2 AND err MATCHES "--precision")
+elseif(CASE STREQUAL "failed_run")
+  # a run that fails (exit 3) shows the measures of the steps before the failure and, on the
+  # reduced model, what to use instead
+  simcar_cli(run --set "track.random={\"fra_class\":2,\"seed\":2,\"length_ft\":600}"
+             --set track.perturbed_rail_lengths=14 --set track.curve_deg=0 --out "${OUT_DIR}/failed")
+  expect("a failed run: exit 3, the measures before the failure, the full model named"
+         rc EQUAL 3 AND out MATCHES "measures over the steps before the failure" AND out MATCHES "rail_climb"
+         AND out MATCHES "full-implicit" AND err MATCHES "the run failed")
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")
 endif()

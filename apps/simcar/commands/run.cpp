@@ -76,9 +76,25 @@ int run(const CLI::App& app, const RunArgs& a) {
       progress.show(line);
     };
   }
+  const auto print_measures = [](const RunResult& r) {
+    std::printf("  %-34s %12s %-5s %10s %9s %s\n", "measure", "peak", "unit", "at ft", "threshold", "crossed");
+    for (const auto& me : r.measures)
+      std::printf("  %-34s %12.4g %-5s %10.1f %9g %s\n", me.name, me.peak, me.unit, me.peak_at_ft, me.threshold,
+                  me.crossed ? "YES" : "no");
+  };
   const RunResult r = [&] {
     try {
       return run_scenario(s, opt);
+    } catch (const RunFailed& e) {  // what the run saw before it failed, then the failure (exit 3)
+      progress.clear();
+      std::printf("  the run failed (below); the measures over the steps before the failure:\n\n");
+      print_measures(e.partial());
+      if (method == integrate::Integrator::reduced_newton || method == integrate::Integrator::reduced_lagged)
+        std::printf("\n  The reduced model (massless trucks) has no solution where a truck's equations lose their\n"
+                    "  velocity (both axles flanging, creep saturated), as on track near derailing; --integrator\n"
+                    "  full-implicit integrates the car with its truck masses (docs/vehicle.md).\n");
+      std::fflush(stdout);
+      throw;
     } catch (...) {
       progress.clear();
       throw;
@@ -94,10 +110,7 @@ int run(const CLI::App& app, const RunArgs& a) {
         "  DERAILED: axle %d %s wheel %.2f in beyond flange contact at %.1f ft (t = %.3f s); the run ends there\n",
         dr.axle, dr.left ? "left" : "right", dr.overlap, units::in_to_ft(dr.distance), dr.time);
   std::printf("\n");
-  std::printf("  %-34s %12s %-5s %10s %9s %s\n", "measure", "peak", "unit", "at ft", "threshold", "crossed");
-  for (const auto& me : r.measures)
-    std::printf("  %-34s %12.4g %-5s %10.1f %9g %s\n", me.name, me.peak, me.unit, me.peak_at_ft, me.threshold,
-                me.crossed ? "YES" : "no");
+  print_measures(r);
   std::printf("\n  wrote %s/timeseries.%s and %s/summary.json\n", a.out.c_str(), a.format == "hdf5" ? "h5" : "csv",
               a.out.c_str());
   return 0;
