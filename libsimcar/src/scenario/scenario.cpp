@@ -663,6 +663,15 @@ track::TrackSpec track_spec(const Scenario& s, const VehicleParams& vp) {
                           ? *t.superelevation_in
                           : track::balance_superelevation(t.curve_deg, units::mph_to_in_s(*t.balance_speed_mph),
                                                           t.elevation_base_in, vp.gravity);
+  // a cant derived from the balance speed is that field's value, not superelevation_in's (null)
+  if (!t.superelevation_in &&
+      !(ts.superelevation >= track::kSuperelevationRange.lo && ts.superelevation <= track::kSuperelevationRange.hi))
+    throw InputError("track.balance_speed_mph",
+                     "value " + detail::format_number(*t.balance_speed_mph) + " mph on a " +
+                         detail::format_number(t.curve_deg) + " deg curve needs a superelevation of " +
+                         detail::format_number(ts.superelevation) + " in, outside the allowed range [" +
+                         detail::format_number(track::kSuperelevationRange.lo) + ", " +
+                         detail::format_number(track::kSuperelevationRange.hi) + "] in");
   ts.gauge = t.gauge_min_in;
   ts.rail_length = units::ft_to_in(t.rail_length_ft);
   ts.staggered = t.joints == JointLayout::staggered;

@@ -85,9 +85,11 @@ void Geometry::validate_and_lay_out() {
   if (exit) require_in_range("track.curve_length", spec_.curve_length, 0.0, kMaxDistanceIn, "in");
   require_in_range("track.spiral_out", spec_.spiral_out, 0.0, kMaxDistanceIn, "in");
   if (spec_.spiral_in > 0.0 && !entry)
-    throw InputError("track.spiral_in", "an entry spiral needs track.curve_start, where it begins");
+    throw InputError("track.spiral_in (scenario: track.spiral_in_ft)",
+                     "an entry spiral needs track.curve_start (track.curve_start_ft), where it begins");
   if (spec_.spiral_out > 0.0 && !exit)
-    throw InputError("track.spiral_out", "an exit spiral needs track.curve_length, the full curve before it");
+    throw InputError("track.spiral_out (scenario: track.spiral_out_ft)",
+                     "an exit spiral needs track.curve_length (track.curve_length_ft), the full curve before it");
   knots_ = 0;
   const auto knot = [this](double at, double r) {
     knot_s_[static_cast<std::size_t>(knots_)] = at;
