@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -169,4 +170,22 @@ TEST_CASE("random track: every field of it can be set by path, and the scenario 
   CHECK(d.track.random->min_wavelength_ft == 8.0);
   CHECK_THROWS_WITH(load_scenario("", {"track.random.alignment=3"}),
                     Catch::Contains("track.random.alignment") && Catch::Contains("true or false"));
+}
+
+TEST_CASE("a scenario changed in code is checked as a file's before it runs; whole numbers may be written 3.0",
+          "[scenario]") {
+  Scenario s = load_scenario("", {});
+  s.speed_mph = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("speed_mph"));
+  s = load_scenario("", {});
+  s.track.perturbed_rail_lengths = -3;
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("track.perturbed_rail_lengths") && Catch::Contains("allowed range"));
+  s = load_scenario("", {});
+  s.tolerance = 0.0;  // the adaptive step's tolerance: a run that never ends
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("tolerance"));
+  CHECK_NOTHROW(validate(load_scenario("", {})));
+  // JSON Schema's "integer" takes 3.0, and Python's json writes a float so
+  CHECK(parse_scenario(R"({"track": {"perturbed_rail_lengths": 3.0}})", "t.json", {}).track.perturbed_rail_lengths == 3);
+  CHECK_THROWS_WITH(parse_scenario(R"({"track": {"perturbed_rail_lengths": 3.5}})", "t.json", {}),
+                    Catch::Contains("whole number"));
 }

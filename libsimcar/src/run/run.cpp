@@ -196,6 +196,7 @@ void write_run_files(const RunOptions& options, io::AtomicFile* csv, io::Hdf5Tab
 
 RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  validate(s);  // a scenario built or changed in code is checked as a file's
   const RecorderOptions recording{options.output_interval_s, options.output_interval_ft, options.channels,
                                   options.precision};
   check_recorder_options(recording);  // before anything is built or written

@@ -150,6 +150,15 @@ struct Reader {
     return number(j, path, lo, hi, unit);
   }
   int integer(const json& j, const std::string& path, int lo, int hi) const {
+    // 3.0 is a whole number too (JSON Schema's "integer"; Python's json writes a float so)
+    if (j.is_number_float()) {
+      const double d = j.get<double>();
+      if (!(std::floor(d) == d)) fail(path, "expected a whole number, got " + io::brief(j));
+      if (d < lo || d > hi)
+        fail(path, "value " + io::brief(j) + " is outside the allowed range [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "]");
+      return static_cast<int>(d);
+    }
     if (!j.is_number_integer()) fail(path, "expected a whole number, got " + io::brief(j));
     if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
       fail(path, "value " + io::brief(j) + " is outside the allowed range [" + std::to_string(lo) + ", " +
@@ -634,6 +643,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 }
 
 std::string to_json_string(const Scenario& s, int indent) { return to_json(s).dump(indent); }
+
+void validate(const Scenario& s) { (void)from_json(to_json(s), Reader{"scenario"}); }
 
 Scenario scenario_from_run_json(const std::string& text, const std::string& source) {
   const Reader r{source};

@@ -236,6 +236,11 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
 /// The scenario as run, as JSON (every field).
 std::string to_json_string(const Scenario& s, int indent = 2);
 
+/// Checks every field of a scenario built or changed in code as the reader checks a file's
+/// (ranges, NaN, the relations between fields): InputError naming the field ("in scenario"
+/// after the message). run_scenario calls it first.
+void validate(const Scenario& s);
+
 /// Reads back what to_json_string wrote (a run's summary.json): every field is checked as on
 /// loading, but vehicle and geometry files are taken as already resolved.
 Scenario scenario_from_run_json(const std::string& json_text, const std::string& source);
