@@ -76,6 +76,17 @@ TEST_CASE("profile law: the table reaches as far past the flange contact at a wi
   const double beyond_b = tb.rows().back().axle_y - tb.flange_contact_y();
   CHECK(beyond_a > 0.2);
   CHECK(beyond_b == Approx(beyond_a).margin(0.02));
+  // where the track widens (the sample run's cusps, 56.5 to 58 in) the wheel away from the
+  // flange is looked up half the widening further out: with the flange at its rail's shift q
+  // (the axle's y = q + d), the far wheel at y + d = q + 2 d (d = 0.75 in). At the flange's
+  // first touch that is inside the rows now (it was held at the last row, 1.21 in, for a lookup
+  // at 1.83 in)
+  const Prepared c(with_law({}));
+  CHECK(c.geometry.max_gauge() == Approx(58.0));
+  const contact::ContactTable& tc = *c.model.profile_law->table;
+  const double d = 0.5 * (c.geometry.max_gauge() - tc.setup().gauge_in);
+  CHECK(ta.rows().back().axle_y < tc.flange_contact_y() + 2.0 * d);
+  CHECK(tc.rows().back().axle_y > tc.flange_contact_y() + 2.0 * d);
 }
 
 TEST_CASE("profile law in the vehicle: on tangent track the centred car is in equilibrium", "[profile_law]") {

@@ -32,7 +32,8 @@ namespace {
 // wheel_rail.law = profile: the contact table of the two profiles at the track's nominal gauge
 // (docs/contact.md), shared by the runs of the process that use the same (shared_contact_table);
 // a profile file that fails names its field
-std::optional<contact::ProfileLaw> profile_law(const Scenario& s, const WheelRailParams& wr, double semi_clearance) {
+std::optional<contact::ProfileLaw> profile_law(const Scenario& s, const WheelRailParams& wr, double semi_clearance,
+                                               double max_gauge_in) {
   const WheelRailLawScenario& w = s.wheel_rail_law;
   if (w.law != WheelRailLaw::profile) return std::nullopt;
   const auto load = [](const std::string& file, const char* field, contact::ProfileKind kind,
@@ -54,8 +55,12 @@ std::optional<contact::ProfileLaw> profile_law(const Scenario& s, const WheelRai
   setup.wheel_radius_in = s.vehicle.wheel_radius;
   // the table's reach grows with the gauge: the flange touches about half the extra gauge
   // further out (0.33 in at 56.5 in, 1.05 in at 58 in for the shipped pair), and the climb needs
-  // the rows beyond it
-  setup.y_max_in = std::min(3.0, 1.0 + 0.5 * std::max(0.0, setup.gauge_in - 56.5));
+  // the rows beyond it; where the track widens (cusps, a geometry file's gauge) the law looks
+  // each wheel up at its own rail's shift, y + d for the wheel away from the flange (d half the
+  // widening), so the rows reach d further too (past the last row the lookup holds it: at the
+  // sample run's 58 in the far wheel was looked up at 1.83 in against rows to 1.54)
+  setup.y_max_in = std::min(3.0, 1.0 + 0.5 * std::max(0.0, setup.gauge_in - 56.5) +
+                                     0.5 * std::max(0.0, max_gauge_in - setup.gauge_in));
   contact::ProfileLawParams p;
   p.friction = wr.friction;
   p.rail_lateral_stiffness = wr.flange_lead_stiffness;
@@ -76,7 +81,7 @@ Prepared::Prepared(const Scenario& s)
       car(track::CarGeometry::of(s.vehicle, wheel_rail, geometry.spec())),
       speed(units::mph_to_in_s(s.speed_mph)),
       model(model::make_model(modelled_vehicle(s), wheel_rail, speed, car.nominal_semi_clearance,
-                              profile_law(s, wheel_rail, car.nominal_semi_clearance))) {}
+                              profile_law(s, wheel_rail, car.nominal_semi_clearance, geometry.max_gauge()))) {}
 
 std::vector<int> channels_from_names(const std::string& list) {
   std::vector<int> out;

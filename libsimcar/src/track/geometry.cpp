@@ -134,6 +134,13 @@ void Geometry::validate_and_lay_out() {
   design_constant_ = knots_ == 0 && !file_;
 }
 
+double Geometry::max_gauge() const {
+  if (file_) return file_->info().max_gauge_in;
+  double left = 0.0, right = 0.0;
+  for (const Segment& g : spec_.segments) left = std::max(left, g.cusp_left), right = std::max(right, g.cusp_right);
+  return spec_.gauge + left + right;
+}
+
 std::vector<double> Geometry::joints(bool left, double from, double to) const {
   std::vector<double> out;
   const double length = spec_.rail_length, offset = joint_offset(left);

@@ -159,6 +159,10 @@ class Geometry {
   }
   /// True when curvature and superelevation are the same everywhere (the report's runs).
   bool design_constant() const { return design_constant_; }
+  /// The widest gauge the track reaches, in: the nominal gauge widened by the largest cusps of
+  /// both rails (as if they met), or the geometry file's widest (a random track's gauge
+  /// irregularity, a few hundredths of an inch, left out).
+  double max_gauge() const;
   /// Distance (ft) of s = 0 in the geometry file's own distance; 0 without a file.
   double origin_ft() const { return file_ ? file_->info().first_ft : 0.0; }
   const MeasuredTrack* measured() const { return file_.get(); }

@@ -61,6 +61,7 @@ struct TrackFileInfo {
   double last_ft = 0;         ///< distance of the last row, ft
   double min_spacing_ft = 0;  ///< shortest step between rows
   double max_spacing_ft = 0;  ///< longest step
+  double max_gauge_in = 0;    ///< widest gauge of the file
 };
 
 /// Reads the rows of a track form one at a time, validating each (InputError on the first bad
