@@ -777,6 +777,10 @@ TEST_CASE("profile loader: a straight profile stepping back is out of order, not
   }
 }
 
+TEST_CASE("profile loader: a UTF-8 byte-order mark before the header is not part of it", "[contact][profile]") {
+  CHECK(parse("\xEF\xBB\xBF" + points_csv(-1.0, 1.0, 0.0, -0.05)).node_y().size() > 3);
+}
+
 TEST_CASE("numbers read and written whatever the program's locale", "[contact][profile]") {
   // a program that sets a locale with a decimal comma (a Qt program does) once made the shipped
   // profiles unreadable and the contact CSV's numbers "1,5"

@@ -177,6 +177,8 @@ TEST_CASE("geometry file errors name the file, the line, the column and the valu
   // a hair below 0.01 and above 10 in binary, and were refused
   CHECK(message_of(h + "130.3,1,0,56.5,0,0,0\n130.31,1,0,56.5,0,0,0\n") == "no error");
   CHECK(message_of(h + "120.3,1,0,56.5,0,0,0\n130.3,1,0,56.5,0,0,0\n") == "no error");
+  // a UTF-8 byte-order mark before the header (a spreadsheet's "CSV UTF-8") is not a column's
+  CHECK(message_of("\xEF\xBB\xBF" + h + ok_row + "1,1,0,56.5,0,0,0\n") == "no error");
   CHECK_THAT(message_of(h + ok_row + "1,1,0,60.25,0,0,0\n"), Catch::Contains("t.csv:3:gauge_in") &&
                                                                  Catch::Contains("value 60.25 in") &&
                                                                  Catch::Contains("[54, 60] in"));

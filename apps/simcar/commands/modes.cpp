@@ -28,7 +28,8 @@ int modes(const ModesArgs& a) {
     double x[3] = {0, 0, 1};
     int n = 0;
     std::stringstream ss(v);
-    for (std::string item; std::getline(ss, item, ':') && n < 3; ++n) {
+    for (std::string item; std::getline(ss, item, ':'); ++n) {
+      if (n == 3) throw InputError("--speed-range", "'" + v + "' is not A:B or A:B:STEP (mph): it has more parts");
       char* end = nullptr;
       x[n] = std::strtod(item.c_str(), &end);
       if (end == item.c_str() || *end != '\0' || !std::isfinite(x[n]))

@@ -233,6 +233,8 @@ Profile read_profile(std::istream& in, const std::string& source, ProfileKind ki
   bool header = false;
   while (std::getline(in, line)) {
     ++number;
+    // a UTF-8 byte-order mark (as a spreadsheet's "CSV UTF-8" writes) is not part of the text
+    if (number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     const std::string here = source + ":" + std::to_string(number);

@@ -217,7 +217,19 @@ void apply_set(json& doc, const std::string& assignment, const Reader& r) {
       throw InputError(path, "unknown scenario path (no field '" + walked + "')");
     node = &(*node)[key];
   }
-  if (node->is_object()) throw InputError(path, "is a group of fields; set one of its members");
+  if (node->is_object()) {
+    // the vehicle may be named by its file, as in a scenario file ("vehicle": "car.json"); on the
+    // command line relative to the working folder
+    if (path == "vehicle") {
+      const json name = json::parse(text, nullptr, false);
+      const std::string file = name.is_string() ? name.get<std::string>() : text;
+      if (!name.is_object()) {
+        *node = json::parse(vehicle_to_json(load_vehicle_file(file)));
+        return;
+      }
+    }
+    throw InputError(path, "is a group of fields; set one of its members");
+  }
   json value;
   try {
     value = json::parse(text);

@@ -58,6 +58,8 @@ struct TrackCsvReader::Impl {
   bool next_line() {
     while (std::getline(in, text)) {
       ++line;
+      // a UTF-8 byte-order mark (as a spreadsheet's "CSV UTF-8" writes) is not part of the header
+      if (line == 1 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
       if (!skipped(text)) return true;
     }
     if (in.bad()) throw InputError(name, "read error after line " + std::to_string(line));
