@@ -746,6 +746,14 @@ TEST_CASE("contact tables of tight gauges, steep cants and flangeless wheels: bu
   CHECK_NOTHROW(build_contact_table(wheel, rail, s));
   s.gauge_in = 56.5;
   CHECK_NOTHROW(build_contact_table(worn, rail, s));
+  // a reach wider than the rows can go (a track that widens): the table ends where the wheel
+  // away from the flange runs its tread off the rail, not with an error
+  s.gauge_in = 56.0;
+  s.rail_cant = 1.0 / 40.0;
+  s.y_max_in = 2.5;
+  const ContactTable wide = build_contact_table(wheel, rail, s);
+  CHECK(wide.rows().back().y < s.y_max_in + 0.03 * s.wheel_radius_in - 0.1);  // short of the reach asked
+  CHECK(std::isfinite(wide.flange_contact_y()));
   // a gauge the wheelset does not fit: both flanges touch with it centred
   s.gauge_in = 55.0;
   CHECK_THROWS_WITH(build_contact_table(wheel, rail, s), Catch::Contains("does not fit the gauge"));

@@ -625,6 +625,9 @@ TEST_CASE("stated results: the expected file's form is checked before a study, n
                     Catch::Contains("rows[0].compare.kind") && Catch::Contains("'about'"));
   CHECK_THROWS_WITH(check(row(R"({"run": "a", "measure": "rail_climb"})", R"({"kind": "equals", "value": true})")),
                     Catch::Contains("crossed"));
+  CHECK_THROWS_WITH(check(row(R"({"runs": ["a"], "measure": "rail_climb", "aggregate": "argmax", "by": "speed"})", near)),
+                    Catch::Contains("rows[0].quantity.by") && Catch::Contains("'speed'"));
+  CHECK_NOTHROW(check(row(R"({"runs": ["a"], "measure": "rail_climb", "aggregate": "argmax", "by": "speed_mph"})", near)));
   // a results.json that is not a study's is named, not a raw parser message
   std::ofstream(dir / "results.json") << R"({"runs": [{"id": "a"}], "limits": []})";
   check(row(R"({"run": "a", "peak": "axle1_left_lateral_force_lbf"})", near));

@@ -184,8 +184,26 @@ TEST_CASE("a scenario changed in code is checked as a file's before it runs; who
   s.tolerance = 0.0;  // the adaptive step's tolerance: a run that never ends
   CHECK_THROWS_WITH(validate(s), Catch::Contains("tolerance"));
   CHECK_NOTHROW(validate(load_scenario("", {})));
+  // the layouts that replace the analytic track: a field they replace, set in code, is refused
+  const std::string csv = std::string(SIMCAR_SOURCE_DIR) + "/examples/investigation/sample-run.csv";
+  s = load_scenario("", {"track.geometry_file=" + csv});
+  CHECK_NOTHROW(validate(s));
+  s.track.curve_deg = 10.0;
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("track.curve_deg") && Catch::Contains("track.geometry_file"));
+  s = load_scenario("", {R"(track.segments=[{"length_ft": 100}])"});
+  CHECK_NOTHROW(validate(s));
+  s.track.gauge_max_in = 57.0;
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("track.gauge_max_in") && Catch::Contains("track.segments"));
+  // ... and a file's layout replaced by segments on the command line goes back to its defaults
+  CHECK(parse_scenario(R"({"track": {"gauge_max_in": 57.0}})", "t.json", {R"(track.segments=[{"length_ft": 100}])"})
+            .track.gauge_max_in == TrackScenario{}.gauge_max_in);
+  // a text that is not UTF-8 (summary.json could not hold it) is refused before the run
+  s = load_scenario("", {});
+  s.name = "bad\xff";
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("name") && Catch::Contains("UTF-8"));
   // JSON Schema's "integer" takes 3.0, and Python's json writes a float so
   CHECK(parse_scenario(R"({"track": {"perturbed_rail_lengths": 3.0}})", "t.json", {}).track.perturbed_rail_lengths == 3);
   CHECK_THROWS_WITH(parse_scenario(R"({"track": {"perturbed_rail_lengths": 3.5}})", "t.json", {}),
                     Catch::Contains("whole number"));
+  CHECK(load_scenario("", {"track.random.seed=3.0"}).track.random->seed == 3u);
 }

@@ -328,10 +328,9 @@ TEST_CASE("resume reruns a run whose profile or geometry file changed", "[study]
   const fs::path base = small_study("simcar_test_resume_files");
   const std::string profiles = std::string(SIMCAR_SOURCE_DIR) + "/examples/profiles/";
   fs::copy_file(profiles + "wheel-aar1b-new.csv", base / "wheel.csv");
-  // a set path is the caller's (relative to the working folder): given whole
+  // a file a study's set names is relative to the study file, as its scenarios are
   std::ofstream(base / "study.json") << R"({"runs": [{"id": "p", "scenario": "s.json", "set": {
-      "wheel_rail.law": "profile", "wheel_rail.wheel_profile_file": ")"
-                                     << (base / "wheel.csv").string() << R"("}}]})";
+      "wheel_rail.law": "profile", "wheel_rail.wheel_profile_file": "wheel.csv"}}]})";
   const Study st = load_study((base / "study.json").string());
   StudyOptions o;
   o.resume = true;
@@ -367,7 +366,7 @@ TEST_CASE("a study's ids, sweeps and locks: duplicates refused, failed sweeps co
   bad.scenario_path = "s.json";
   code.runs.push_back(bad);
   CHECK_THROWS_AS(run_study(code, base.string(), (base / "code").string(), StudyOptions{}), InputError);
-  CHECK_FALSE(fs::exists(base / "escaped"));
+  CHECK_FALSE(fs::exists(base / "code" / "escaped"));  // where code/runs/../escaped would have been
   code.runs[0].id = "r";
   code.runs[0].set = {{"wheel_rail.law", "profile"}};  // not JSON text: a string needs its quotes
   CHECK_THROWS_WITH(run_study(code, base.string(), (base / "code").string(), StudyOptions{}),
@@ -383,13 +382,15 @@ TEST_CASE("a study's ids, sweeps and locks: duplicates refused, failed sweeps co
   // another thread of this process holding the folder is refused; this thread's own is shared
   const StudyLock mine((base / "locked").string());
   const StudyLock nested((base / "locked").string());
-  bool refused = false;
+  int refused = 0;
   std::thread([&] {
-    try {
-      const StudyLock other((base / "locked").string());
-    } catch (const InputError&) {
-      refused = true;
+    for (int part : {0, 2}) {  // the whole study's lock, and a part's beside it
+      try {
+        const StudyLock other((base / "locked").string(), part);
+      } catch (const InputError&) {
+        ++refused;
+      }
     }
   }).join();
-  CHECK(refused);
+  CHECK(refused == 2);
 }

@@ -1,6 +1,7 @@
 // The compiled part of the Python package `simcar` (docs/python.md): the scenario, one run with
 // its channels as NumPy arrays (collected through RunOptions::observer), studies, the channel
 // table. The package's __init__.py turns the summary (summary.json's text) into dicts.
+#include <cmath>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -76,16 +77,16 @@ py::tuple run(const simcar::Scenario& scenario, std::optional<double> output_int
     throw simcar::InputError("format", "'" + format.substr(0, 40) + "' is not a format (csv or hdf5)");
   opt.format = format == "hdf5" ? simcar::OutputFormat::hdf5 : simcar::OutputFormat::csv;
   if (output_interval_ft) {
-    if (!(*output_interval_ft > 0.0))
+    if (!(*output_interval_ft >= 1e-3) || !std::isfinite(*output_interval_ft))  // as run_scenario's
       throw simcar::InputError("output_interval_ft", "value " + simcar::detail::format_number(*output_interval_ft) +
-                                                         " ft must be > 0 (None: use output_interval_s)");
+                                                         " ft must be at least 0.001 ft (None: use output_interval_s)");
     opt.output_interval_ft = *output_interval_ft;
     col.by_ft = true;
     col.interval = *output_interval_ft;
   } else if (output_interval_s) {
-    if (!(*output_interval_s > 0.0))
+    if (!(*output_interval_s >= 1e-5) || !std::isfinite(*output_interval_s))  // as run_scenario's
       throw simcar::InputError("output_interval_s", "value " + simcar::detail::format_number(*output_interval_s) +
-                                                        " s must be > 0 (None: every sample)");
+                                                        " s must be at least 1e-05 s (None: every sample)");
     opt.output_interval_s = *output_interval_s;
     col.interval = *output_interval_s;
   } else {

@@ -170,6 +170,10 @@ def test_bad_inputs_raise_value_error_naming_the_field():
         simcar.run(s, channels=["nope"])
     with pytest.raises(ValueError, match="output_interval_s"):
         simcar.run(s, output_interval_s=0)
+    with pytest.raises(ValueError, match=r"output_interval_s.*at least 1e-05"):
+        simcar.run(s, output_interval_s=1e-12)  # rows without end
+    with pytest.raises(ValueError, match=r"output_interval_ft.*at least 0.001"):
+        simcar.run(s, output_interval_ft=1e-9)
     assert issubclass(simcar.InputError, ValueError)
 
 

@@ -44,8 +44,6 @@ int study(const StudyArgs& a) {
   const std::string dir = std::filesystem::path(a.path).parent_path().string();
   const std::string expected =
       st.expected.empty() ? "" : (std::filesystem::path(dir.empty() ? "." : dir) / st.expected).string();
-  // a mistake in the expected file is found before the runs, not after them
-  if (!expected.empty() && so.shards == 0) check_expected_file(expected);
   const auto start = std::chrono::steady_clock::now();
   std::printf("simcar %s: study %s: %zu runs, %zu limit searches\n", version_string(), st.name.c_str(), st.runs.size(),
               st.limits.size());

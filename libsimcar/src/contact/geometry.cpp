@@ -540,18 +540,26 @@ ContactTable build_contact_table(const Profile& wheel, const Profile& rail, cons
       static_cast<std::size_t>(std::lower_bound(g.samples.begin(), g.samples.end(), split,
                                                 [](const WheelSample& w, double v) { return w.y < v; }) -
                                g.samples.begin());
-  // pass 2: each side's tread and flange slots at the rigid position
-  for (std::size_t j = lo; j <= hi; ++j) {
+  // pass 2: each side's tread and flange slots at the rigid position, outward from 0 while the
+  // tread of both wheels is over its rail: far out (a wide reach, for a track that widens) the
+  // wheel away from the flange runs its tread off the rail's field side, and the table ends
+  // there (the law's lookup holds its last row beyond), as pass 1 ends where the flange climbs off
+  std::string off;  // why the first row that could not be built failed
+  const auto slots = [&](std::size_t j) {
     for (int side = 0; side < 2; ++side) {
       const double sign = side == left ? 1.0 : -1.0;
       const double q = sign * rc[j].y, phi = sign * rc[j].roll;
       const MinGap t = g.min_gap(q, phi, is, g.samples.size());
       const MinGap f = is > 0 ? g.min_gap(q, phi, 0, is) : MinGap{};
       const double side_g0 = std::min(t.gap, f.gap);
-      if (!std::isfinite(t.gap))
-        throw InputError("contact", "the wheel's tread is off the rail at y = " + num(rc[j].y));
-      if (!g.point(q, phi, t, side_g0, rc[j].point[side][tread]))
-        throw InputError("contact", "the wheel's tread meets the rail's side below its head at y = " + num(rc[j].y));
+      if (!std::isfinite(t.gap)) {
+        off = "the wheel's tread is off the rail at y = " + num(rc[j].y);
+        return false;
+      }
+      if (!g.point(q, phi, t, side_g0, rc[j].point[side][tread])) {
+        off = "the wheel's tread meets the rail's side below its head at y = " + num(rc[j].y);
+        return false;
+      }
       if (!(std::isfinite(f.gap) && g.point(q, phi, f, side_g0, rc[j].point[side][flange]))) {
         // no flange part over the rail, or only past the rail head's side: a copy of the tread
         // that never touches
@@ -559,9 +567,14 @@ ContactTable build_contact_table(const Profile& wheel, const Profile& rail, cons
         rc[j].point[side][flange].gap = 1.0;
       }
     }
-  }
-  std::vector<ContactRow> rows(rc.begin() + static_cast<std::ptrdiff_t>(lo),
-                               rc.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+    return true;
+  };
+  std::size_t built = 0;
+  if (!slots(half)) throw InputError("contact", off);
+  while (built < reach && slots(half + built + 1) && slots(half - built - 1)) ++built;
+  if (built < 2) throw InputError("contact", off);
+  std::vector<ContactRow> rows(rc.begin() + static_cast<std::ptrdiff_t>(half - built),
+                               rc.begin() + static_cast<std::ptrdiff_t>(half + built) + 1);
   for (ContactRow& r : rows) {
     r.rail_level_y = r.y;
     r.axle_y = r.y - r0 * std::sin(r.roll);

@@ -256,7 +256,13 @@ void check_row(const json& r, const std::string& where) {
   if (verdict != "agrees" && verdict != "differs" && verdict != "calibrated" && verdict != "n/a")
     bad(where + ".verdict", "'" + verdict + "' is not agrees, differs, calibrated or n/a");
   if (r.contains("reading")) string_at(r, "reading", where);
-  if (r.contains("before") && !r.at("before").is_object()) bad(where + ".before", "expected an object");
+  if (r.contains("before")) {
+    const json& b = r.at("before");
+    if (!b.is_object()) bad(where + ".before", "expected an object {\"simcar\": value, \"verdict\": ...}");
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (!it->is_string() || (it.key() != "simcar" && it.key() != "verdict"))
+        bad(where + ".before." + it.key(), "expected \"simcar\" or \"verdict\", each a string");
+  }
 
   if (!r.contains("quantity") || !r.at("quantity").is_object()) bad(where + ".quantity", "expected an object");
   const json& q = r.at("quantity");
@@ -309,7 +315,11 @@ void check_row(const json& r, const std::string& where) {
         if (crossed) bad(qw + ".aggregate", "'" + agg + "' needs a number, not a measure's \"crossed\"");
         if (agg == "argmax") {
           if (!q.contains("measure")) bad(qw + ".aggregate", "'argmax' needs a measure");
-          string_at(q, "by", qw);
+          // a top-level number of the scenario (speed_mph)
+          static const json scenario = json::parse(to_json_string(Scenario{}));
+          const std::string by = string_at(q, "by", qw);
+          if (!scenario.contains(by) || !scenario.at(by).is_number())
+            bad(qw + ".by", "'" + by + "' is not a number of the scenario's top level (e.g. speed_mph)");
         }
       } else {
         bad(qw + ".aggregate", "of runs is max, min, all, any or argmax, not '" + agg + "'");

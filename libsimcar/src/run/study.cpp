@@ -29,6 +29,7 @@
 #include "simcar/integrate/steady.hpp"
 #include "simcar/io/files.hpp"
 #include "simcar/io/json.hpp"
+#include "simcar/run/expected.hpp"
 #include "simcar/core/units.hpp"
 #include "simcar/version.hpp"
 
@@ -60,13 +61,24 @@ std::string text(const json& j, const char* key, const std::string& source, cons
   return j.at(key).get<std::string>();
 }
 
+// an item's "set": dotted path -> JSON text. A file a study file names (a vehicle, geometry or
+// profile file) is relative to the study file's folder, as its scenarios are; the value is
+// rewritten so (a --set on the command line stays relative to the working folder)
 std::vector<std::pair<std::string, std::string>> sets(const json& j, const std::string& source,
                                                       const std::string& path) {
   std::vector<std::pair<std::string, std::string>> out;
   if (!j.contains("set")) return out;
   const json& s = j.at("set");
   if (!s.is_object()) bad(source, path + ".set", "expected an object of dotted.path: value");
-  for (auto it = s.begin(); it != s.end(); ++it) out.emplace_back(it.key(), it->dump());
+  for (auto it = s.begin(); it != s.end(); ++it) {
+    json v = *it;
+    const std::string& k = it.key();
+    const bool file = k == "vehicle" || k == "track.geometry_file" || k == "wheel_rail.wheel_profile_file" ||
+                      k == "wheel_rail.rail_profile_file";
+    if (file && v.is_string() && !v.get<std::string>().empty() && fs::path(v.get<std::string>()).is_relative())
+      v = (fs::path(source).parent_path() / v.get<std::string>()).string();
+    out.emplace_back(k, v.dump());
+  }
   return out;
 }
 
@@ -606,6 +618,18 @@ StudyLock::StudyLock(const std::string& out_dir, int shard) {
     if (h->second == std::this_thread::get_id()) return;  // nested in this thread's own lock
     throw InputError(out_dir, "is in use by another thread of this process (a study or a part runs into it)");
   }
+  // the other kind, as between processes below: no part while another thread runs the whole
+  // study or its merge, and neither of these while another thread runs a part
+  {
+    const std::string whole_key = fs::weakly_canonical(whole, ec).string();
+    const std::string parts = fs::weakly_canonical(dir / "shards", ec).string() + "/";
+    for (const auto& [k, thread] : held())
+      if (thread != std::this_thread::get_id() &&
+          (shard > 0 ? k == whole_key : k.compare(0, parts.size(), parts) == 0))
+        throw InputError(out_dir, "is in use by another thread of this process (" +
+                                      std::string(shard > 0 ? "the whole study or its merge" : "a part") +
+                                      " runs into it)");
+  }
   // the other kind of lock: a part may not start during a whole study or a merge, nor these
   // during a part (checked, not taken)
   if (shard > 0) {
@@ -1016,12 +1040,13 @@ std::vector<std::string> write_tables(const Study& study, const std::string& out
   }
   // every file of the tables is written and synced before any is put in place, so that a full
   // disk or a kill leaves the tables of before or the new ones, never a mix (a resume's new
-  // results.csv beside the last results.json)
+  // results.csv beside the last results.json); each is closed once written (a study of
+  // thousands of limit searches would otherwise hold as many files open)
   std::vector<std::unique_ptr<io::AtomicFile>> files;
   const auto add_file = [&](const fs::path& path, const std::string& content) {
     files.push_back(std::make_unique<io::AtomicFile>(path.string()));
     files.back()->stream() << content;
-    files.back()->check();
+    files.back()->close();
   };
   json jl = json::array();
   for (std::size_t i = 0; i < limit_rows.size(); ++i) {
@@ -1045,7 +1070,6 @@ std::vector<std::string> write_tables(const Study& study, const std::string& out
       json{{"study", study.name}, {"description", study.description}, {"runs", runs}, {"limits", jl}, {"sweeps", js}}
               .dump(2) +
           "\n");
-  for (auto& f : files) f->close();
   for (auto& f : files) f->commit();
   return failed;
 }
@@ -1178,6 +1202,8 @@ void check_study(const Study& study) {
 StudyOutcome run_study(const Study& study, const std::string& study_dir, const std::string& out_dir,
                        const StudyOptions& opt, const Progress& progress) {
   check_study(study);
+  // a mistake in the expected file is found before the runs, not after them
+  if (!study.expected.empty() && opt.shards == 0) check_expected_file((fs::path(study_dir) / study.expected).string());
   if (opt.shards < 0 || (opt.shards > 0 && (opt.shard < 1 || opt.shard > opt.shards)) ||
       (opt.shards == 0 && opt.shard != 0))
     throw InputError("--shard", std::to_string(opt.shard) + "/" + std::to_string(opt.shards) +

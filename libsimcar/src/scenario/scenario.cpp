@@ -259,8 +259,14 @@ struct FieldReader {
   }
   void integer(const FieldDoc& f, int& v, int lo, int hi) const { v = r.integer(at(f), path(f), lo, hi); }
   void seed(const FieldDoc& f, std::uint64_t& v) const {
-    if (!at(f).is_number_unsigned()) r.fail(path(f), "expected a whole number >= 0");
-    v = at(f).get<std::uint64_t>();
+    const json& j = at(f);
+    if (j.is_number_float() && j.get<double>() >= 0.0 && j.get<double>() <= 9007199254740992.0 &&
+        std::floor(j.get<double>()) == j.get<double>()) {  // 3.0, as an integer field takes it
+      v = static_cast<std::uint64_t>(j.get<double>());
+      return;
+    }
+    if (!j.is_number_unsigned()) r.fail(path(f), "expected a whole number >= 0");
+    v = j.get<std::uint64_t>();
   }
   void flag(const FieldDoc& f, bool& v) const {
     if (!at(f).is_boolean()) r.fail(path(f), "expected true or false, got " + io::brief(at(f)));
@@ -524,6 +530,12 @@ Scenario parse_document(const json& given, const std::string& source, const std:
   overlay(doc, user, "", r);
   for (const auto& a : sets) apply_set(doc, a, Reader{"--set " + a});
   apply_geometry_file(doc, user, sets);
+  // segments set on the command line replace a file's layout: its fields, which have no effect
+  // now, go back to their defaults (so the scenario as run says what ran)
+  if (doc.at("track").at("segments").is_array() && !doc.at("track").at("segments").empty()) {
+    static const json defaults = to_json(Scenario{}).at("track");
+    for (const char* k : kReplacedBySegments) doc.at("track")[k] = defaults.at(k);
+  }
   return from_json(doc, r);
 }
 
@@ -656,7 +668,44 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 
 std::string to_json_string(const Scenario& s, int indent) { return to_json(s).dump(indent); }
 
-void validate(const Scenario& s) { (void)from_json(to_json(s), Reader{"scenario"}); }
+namespace {
+// every text of a scenario is UTF-8 (summary.json is): the first that is not, by its path
+void check_utf8(const json& j, const std::string& path) {
+  if (j.is_string()) {
+    try {
+      (void)j.dump();
+    } catch (const json::exception&) {
+      throw InputError(path, "is not valid UTF-8 text (in scenario)");
+    }
+  } else if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) check_utf8(*it, path.empty() ? it.key() : path + "." + it.key());
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) check_utf8(j[i], path + "[" + std::to_string(i) + "]");
+  }
+}
+}  // namespace
+
+void validate(const Scenario& s) {
+  const json doc = to_json(s);
+  check_utf8(doc, "");
+  // the layouts that replace the analytic track, as the reader leaves them: the fields they
+  // replace at their defaults (or, beside a geometry file, at its layout's values)
+  static const json defaults = to_json(Scenario{}).at("track");
+  const json& t = doc.at("track");
+  if (has_geometry_file(t)) {
+    const json forced = geometry_file_layout(t);
+    for (const char* k : kReplacedByGeometryFile)
+      if (t.at(k) != defaults.at(k) && !(forced.contains(k) && t.at(k) == forced.at(k)))
+        throw InputError(std::string("track.") + k, "has no effect beside track.geometry_file, which replaces the "
+                                                    "analytic track: leave it at its default (in scenario)");
+  } else if (t.at("segments").is_array() && !t.at("segments").empty()) {
+    for (const char* k : kReplacedBySegments)
+      if (t.at(k) != defaults.at(k))
+        throw InputError(std::string("track.") + k, "has no effect beside track.segments, which replace the "
+                                                    "analytic track: leave it at its default (in scenario)");
+  }
+  (void)from_json(doc, Reader{"scenario"});
+}
 
 Scenario scenario_from_run_json(const std::string& text, const std::string& source) {
   const Reader r{source};
