@@ -20,9 +20,11 @@ grep -q "No space left on device" <<<"$out" || { echo "no system reason in the m
 grep -q stale "$dir/run/summary.json" || { echo "the previous summary was replaced by a partial one"; exit 1; }
 echo "full disk: exit 6, nothing new left"
 # The same in HDF5: HDF5 keeps a file whose close failed open, and its clean-up at exit crashed
-# on it (SIGSEGV, exit 139, after the error was printed)
+# on it (SIGSEGV, exit 139, after the error was printed). simcar leaves that file's memory inside
+# HDF5 to the process's end (closing it again crashes, io/hdf5.cpp), about 1.3 MB once on a full
+# disk, which LeakSanitizer reports in the sanitizer build: leak detection is off for this run
 mkdir "$dir/h5"
-out=$("$simcar" run --format hdf5 --out "$dir/h5" 2>&1 >/dev/null); rc=$?
+out=$(ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$simcar" run --format hdf5 --out "$dir/h5" 2>&1 >/dev/null); rc=$?
 echo "$out"
 [[ $rc -eq 6 ]] || { echo "hdf5: exit $rc, expected 6"; exit 1; }
 [[ -z "$(ls -A "$dir/h5")" ]] || { echo "hdf5: files were left: $(ls -A "$dir/h5")"; exit 1; }

@@ -310,3 +310,19 @@ TEST_CASE("a long spiral at low speed: the car curves quasi-statically, as in a 
   CHECK(force == Approx(steady[0].force_left).epsilon(0.03));
   CHECK(attack == Approx(units::deg_to_rad(steady[0].angle_of_attack_deg)).epsilon(0.03));
 }
+
+TEST_CASE("a curve entered and left without a spiral: the adaptive step crosses the jumps as the fixed step does",
+          "[track][curve]") {
+  // curvature and cant step at the curve's ends, and the massless trucks' equations with them:
+  // TR-BDF2 stepping on across the body centre's jump diverged (bolster roll past 0.5 rad at
+  // 123 ft). The steps now end where each curving station passes a knot, and the fixed-step
+  // scheme takes the car over the jump (simulate.cpp, run_adaptive)
+  const std::vector<std::string> abrupt = {"track.gauge_max_in=56.5", "track.curve_start_ft=100",
+                                           "track.curve_length_ft=200"};
+  auto fixed_step = abrupt;
+  fixed_step.push_back("dt_s=0.0005");
+  const RunResult adaptive = run_scenario(load_scenario("", abrupt), {});
+  const RunResult fixed = run_scenario(load_scenario("", fixed_step), {});
+  CHECK(adaptive.stats.fallback_steps > 0);
+  CHECK(adaptive.peak_axle1_left_force_lbf == Approx(fixed.peak_axle1_left_force_lbf).epsilon(0.01));
+}

@@ -748,6 +748,23 @@ std::vector<double> joint_times(const Course& c, double duration) {
   return out;
 }
 
+// the times at which a station the curving inputs are taken at (App. B.3.8; track/inputs.hpp:
+// each axle, each truck centre, the body centre) passes a knot of the analytic layout, in
+// (0, duration): the curve's curvature and cant step there when it has no spiral, and its
+// rates where one begins or ends
+std::vector<double> design_times(const Course& c, double duration) {
+  std::vector<double> out;
+  if (c.speed <= 0.0) return out;
+  const double a = c.car.half_wheelbase, lt = c.car.truck_semi_spacing;
+  for (double behind : {0.0, 2.0 * a, 2.0 * lt, 2.0 * (a + lt), a, a + 2.0 * lt, a + lt})
+    for (double k : c.track->design_knots()) {
+      const double t = (k + behind - c.start) / c.speed;
+      if (t > 0.0 && t < duration) out.push_back(t);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 // The error-controlled TR-BDF2 run: the reduced model (reduced-newton, dt = 0) or, with
 // `full_model`, the full 32-state model (full-trbdf2), whose Newton iteration always has a
 // solution for a small enough step (so no fold and no fixed-step fallback: below
@@ -758,7 +775,13 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
   const track::Inputs in0 = course.inputs(0.0);
   stepper.start(x0, input_vector(in0), st);
   emit(0.0, x0, in0, stepper.data());
-  const std::vector<double> events = joint_times(course, duration);
+  // steps end where an axle passes a joint and where a curving station passes a knot of the
+  // layout; at a knot the inputs may jump (a curve without a spiral), and the step after it
+  // starts afresh (below)
+  std::vector<double> events = joint_times(course, duration);
+  const std::vector<double> knots = design_times(course, duration);
+  events.insert(events.end(), knots.begin(), knots.end());
+  std::sort(events.begin(), events.end());
   std::size_t next_event = 0;
   const double h_max = largest_step(course, s);
   // where Newton fails at steps down to kFallbackStep, kFallbackRun fixed steps (below)
@@ -766,6 +789,7 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
   constexpr int kFallbackRun = 20;
   constexpr double kFullMinStep = 1e-8;
   std::unique_ptr<NewtonStepper> fixed;
+  bool past_knot = false;  // the last step ended at a knot of the layout
   double h = std::min(1e-3, h_max), t = 0.0;
   long next_output = 1;
   while (t < duration * (1.0 - 1e-14)) {
@@ -780,8 +804,9 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
     const bool clipped = step < planned;
     bool rejected = false;
     double err = 0.0;
-    bool fold = false;
-    while (!stepper.attempt(course, t, step, full_model, st, err)) {
+    bool fold = past_knot;
+    past_knot = false;
+    while (!fold && !stepper.attempt(course, t, step, full_model, st, err)) {
       ++st.rejected_steps;
       rejected = true;
       if (std::isfinite(err)) {
@@ -833,6 +858,10 @@ RunStats run_adaptive(const model::Model& m, const Course& course, const Setting
                       [&](double theta) { return stepper.interpolate(theta); });
     t = t1;
     emit(t, stepper.state(), stepper.end_inputs(), stepper.data());
+    // at a knot the inputs may jump: the massless trucks' equations jump with them, which
+    // TR-BDF2 does not step over (5 deg at 15 mph entered without a spiral diverged at the body
+    // centre's knot); the fixed-step scheme's run of the fold (below) does, then TR-BDF2 again
+    past_knot = !full_model && clipped && std::binary_search(knots.begin(), knots.end(), stop);
     // the next step from the error estimate; no growth straight after a rejection; a step
     // shortened to end at a stop leaves h as it was. Otherwise the step stays as it is (the same
     // Newton matrix, no new factorisation) while the ratio is within [1, 1.2] (Hairer's band)

@@ -152,7 +152,8 @@ class Table final : public Hdf5Table {
     datasets_.clear();
     // a close that fails leaves the file open inside HDF5, and any later attempt to close it
     // (H5Idec_ref, or the library's clean-up at exit) crashes in H5F__close_cb (Debian 12's HDF5
-    // 1.10.8): the identifier is dropped and the handle left to the process's end
+    // 1.10.8): the identifier is dropped and the handle, with its memory inside HDF5 (about
+    // 1.3 MB, which LeakSanitizer reports), left to the process's end
     if (file_ >= 0) ok = H5Fclose(file_) >= 0 && ok;
     file_ = -1;
     return ok;

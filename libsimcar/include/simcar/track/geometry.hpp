@@ -174,6 +174,13 @@ class Geometry {
     const auto it = std::upper_bound(starts_.begin(), starts_.end(), s);
     return &spec_.segments[static_cast<std::size_t>(it - starts_.begin()) - 1];
   }
+  /// The analytic layout's knots, in: where a spiral begins or ends, or, with none, where the
+  /// curve steps on or off (curvature and cant jump there). Empty for a constant curve and with
+  /// a geometry file.
+  std::vector<double> design_knots() const {
+    if (file_) return {};
+    return std::vector<double>(knot_s_.begin(), knot_s_.begin() + knots_);
+  }
   /// Where rail `left` (true) or right has its joint k: offset + k L (see TrackSpec::staggered).
   double joint_offset(bool left) const { return left ? left_offset_ : right_offset_; }
   /// The joints of one rail that lie within the segments and in [from, to], in.
