@@ -100,8 +100,9 @@ elseif(CASE STREQUAL "precision")
 elseif(CASE STREQUAL "failed_run")
   # a run that fails (exit 3) shows the measures of the steps before the failure and, on the
   # reduced model, what to use instead
-  simcar_cli(run --set "track.random={\"fra_class\":2,\"seed\":2,\"length_ft\":600}"
-             --set track.perturbed_rail_lengths=14 --set track.curve_deg=0 --out "${OUT_DIR}/failed")
+  # T/33 (100 mph) at a tolerance of 1e-5: the reduced model is indeterminate there (docs/reproduction.md)
+  simcar_cli(run "${CMAKE_CURRENT_LIST_DIR}/../examples/scenarios/report/T-33.json" --set tolerance=1e-5
+             --out "${OUT_DIR}/failed")
   expect("a failed run: exit 3, the measures before the failure, the full model named"
          rc EQUAL 3 AND out MATCHES "measures over the steps before the failure" AND out MATCHES "rail_climb"
          AND out MATCHES "full-implicit" AND err MATCHES "the run failed")

@@ -574,13 +574,16 @@ TEST_CASE("stated results: a quantity the study cannot give says why (not in the
         << row(R"({"runs": ["r-failed"], "peak": "axle1_left_lateral_force_lbf", "aggregate": "max"})") << ","
         << row(R"({"limit": "l-missing"})") << "," << row(R"({"limit": "l-none"})") << ","
         << row(R"({"limit": "l-error"})") << "," << row(R"({"limits": ["l-none"], "aggregate": "min"})") << ","
-        << row(R"({"limit": "l-ok"})") << "]}";
+        << row(R"({"limit": "l-ok"})") << ","
+        // an aggregate that lacks one of its runs (or searches) is n/a, not the aggregate of the rest
+        << row(R"({"runs": ["r-missing", "r-failed"], "peak": "axle1_left_lateral_force_lbf", "aggregate": "max"})")
+        << "," << row(R"({"limits": ["l-ok", "l-error"], "aggregate": "min"})") << "]}";
   }
   const std::vector<StatedResult> r = compare_stated_results(dir.string(), (dir / "expected.json").string());
-  REQUIRE(r.size() == 8);
+  REQUIRE(r.size() == 10);
   const std::vector<std::string> why{"not in this study",
                                      "run failed",
-                                     "run failed",
+                                     "run failed: run r-failed, one of the 1 runs",
                                      "not in this study",
                                      "no limit in the searched range (the measure is crossed at both ends of the range)",
                                      "limit search failed",
@@ -592,6 +595,10 @@ TEST_CASE("stated results: a quantity the study cannot give says why (not in the
   }
   CHECK(r[7].verdict == "agrees");
   CHECK(r[7].ours == "1.25");
+  CHECK(r[8].verdict == "n/a");
+  CHECK(r[8].ours == "not in this study: run r-missing, one of the 2 runs");
+  CHECK(r[9].verdict == "n/a");
+  CHECK(r[9].ours == "limit search failed: limit l-error, one of the 2");
   fs::remove_all(dir);
 }
 

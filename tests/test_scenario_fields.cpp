@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "simcar/core/error.hpp"
+#include "simcar/run/run.hpp"
 #include "simcar/scenario/scenario.hpp"
 
 using namespace simcar;
@@ -206,4 +207,19 @@ TEST_CASE("a scenario changed in code is checked as a file's before it runs; who
   CHECK_THROWS_WITH(parse_scenario(R"({"track": {"perturbed_rail_lengths": 3.5}})", "t.json", {}),
                     Catch::Contains("whole number"));
   CHECK(load_scenario("", {"track.random.seed=3.0"}).track.random->seed == 3u);
+}
+
+TEST_CASE("a random track that narrows the gauge below the wheelset's play is refused, naming it", "[scenario]") {
+  // FRA class 2 irregularities about a 56.5 in gauge reach 55.74 in (seed 2), below the 55.85 in
+  // at which the wheelset has no lateral play; the run once failed there with a bare Newton
+  // error (the default integrator) or ran on with both flanges jammed (the full model)
+  const std::vector<std::string> random = {R"(track.random={"fra_class": 2, "seed": 2, "length_ft": 600})",
+                                           "track.perturbed_rail_lengths=14", "track.curve_deg=0"};
+  CHECK_THROWS_WITH(run_scenario(load_scenario("", random), {}),
+                    Catch::Contains("track.random") && Catch::Contains("narrows to 55.74") &&
+                        Catch::Contains("above 55.85"));
+  auto wider = random;
+  wider.push_back("track.gauge_min_in=57");
+  wider.push_back("track.gauge_max_in=57");
+  CHECK_NOTHROW(run_scenario(load_scenario("", wider), {}));
 }

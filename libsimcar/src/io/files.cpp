@@ -33,6 +33,13 @@ std::string read_input_file(const std::string& path, const std::string& what, st
   return text;
 }
 
+void check_replaceable(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) throw OutputError(p + ": cannot put the output file in place (a folder has its name)");
+  }
+}
+
 AtomicFile::AtomicFile(const std::string& path) : path_(path), tmp_(path + ".tmp") {
   errno = 0;
   out_.open(tmp_);

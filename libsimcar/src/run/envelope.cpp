@@ -90,7 +90,8 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     v.description =
         "maximum gauge at the high rail's cusped joints, in (minimum gauge " + num(base.track.gauge_min_in) + " in)";
     v.from = base.track.gauge_min_in;
-    v.to = std::max(59.5, v.from + 0.5);  // the report's search range (§6.1.3: to 59.5 in)
+    // the report's search range (§6.1.3: to 59.5 in), at least 0.5 in, within the field's 60 in
+    v.to = std::min(60.0, std::max(59.5, v.from + 0.5));
     v.tol = 0.05;
     v.allowance_to = 60.0;  // the scenario's upper bound of track.gauge_max_in
   } else if (name == "crosslevel") {
@@ -772,6 +773,9 @@ void write_envelope(const EnvelopeResult& r, const std::string& out_dir,
     out.back()->check();
   }
   for (auto& f : out) f->close();  // every file written and synced before any is renamed
+  std::vector<std::string> targets;
+  for (const auto& f : out) targets.push_back(f->path());
+  io::check_replaceable(targets);
   for (auto& f : out) f->commit();
 }
 

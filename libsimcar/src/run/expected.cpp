@@ -158,7 +158,15 @@ Value quantity(Study& st, const json& q, const std::string& where) {
     Value v;
     for (const auto& id : q.at("limits")) {
       const auto c = st.limit(id.get<std::string>());
-      if (!c) continue;
+      if (!c) {
+        // a search with no limit in its range has none to take; one missing or failed leaves
+        // the aggregate unknown: n/a
+        const std::string why = st.limit_absence(id.get<std::string>());
+        if (why.rfind("no limit in the searched range", 0) == 0) continue;
+        Value none;
+        none.text = why + ": limit " + id.get<std::string>() + ", one of the " + std::to_string(q.at("limits").size());
+        return none;
+      }
       if (!v.present || (agg == "min" ? *c < v.number : *c > v.number)) v.number = *c;
       v.present = true;
     }
@@ -174,7 +182,11 @@ Value quantity(Study& st, const json& q, const std::string& where) {
   for (const auto& idj : q.at("runs")) {
     const std::string id = idj.get<std::string>();
     const Value one = run_value(st, id, q, where);
-    if (!one.present) continue;
+    if (!one.present) {  // an aggregate without one of its runs is not the aggregate: n/a
+      Value none;
+      none.text = one.text + ": run " + id + ", one of the " + std::to_string(q.at("runs").size()) + " runs";
+      return none;
+    }
     ++n;
     if (agg == "all" || agg == "any") {
       v.is_bool = true;

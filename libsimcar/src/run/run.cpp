@@ -184,14 +184,10 @@ void write_run_files(const RunOptions& options, io::AtomicFile* csv, io::Hdf5Tab
   sj.close();
   // every file written and synced; a name that a rename cannot replace (a folder) is found
   // before any is renamed, so that no new timeseries lands beside an old summary
-  std::vector<fs::path> targets = {summary_path};
-  if (csv) targets.push_back(fs::path(options.out_dir) / "timeseries.csv");
-  if (h5) targets.push_back(fs::path(options.out_dir) / "timeseries.h5");
-  for (const fs::path& p : targets) {
-    std::error_code ec;
-    if (fs::is_directory(p, ec))
-      throw OutputError(p.string() + ": cannot put the output file in place (a folder has its name)");
-  }
+  std::vector<std::string> targets = {summary_path.string()};
+  if (csv) targets.push_back(csv->path());
+  if (h5) targets.push_back((fs::path(options.out_dir) / "timeseries.h5").string());
+  io::check_replaceable(targets);
   if (csv) csv->commit();
   if (h5) h5->commit();
   sj.commit();
@@ -209,6 +205,20 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   RunResult result;
   result.scenario = s;
   const Prepared prepared(s);
+  // the scenario's own gauge is checked on loading (App. B.3.7: some lateral play); a random
+  // track's irregularity, a geometry file or inward cusps can narrow it below that further on,
+  // where the run would fail without saying why
+  if (const auto [narrow, at] = prepared.geometry.narrowest_gauge(); !(prepared.wheel_rail.semi_clearance(narrow) > 0.0))
+    throw InputError(!s.track.geometry_file.empty() ? "track.geometry_file"
+                     : s.track.random               ? "track.random"
+                                                    : "track.segments",
+                     "the gauge narrows to " + detail::format_number(narrow) + " in at " +
+                         detail::format_number(units::in_to_ft(at)) +
+                         " ft, where the wheelset has no lateral play: the wheel/rail pair needs a gauge above " +
+                         detail::format_number(prepared.wheel_rail.reference_gauge -
+                                               2.0 * prepared.wheel_rail.semi_clearance_at_reference_gauge) +
+                         " in (a wider track.gauge_min_in, or for random track a smaller track.random.scale or "
+                         "track.random.gauge = false)");
   integrate::Course course = prepared.course();
   course.start = options.start_in;
   const double end = run_end_in(s, prepared.geometry);

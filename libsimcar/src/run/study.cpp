@@ -1070,6 +1070,9 @@ std::vector<std::string> write_tables(const Study& study, const std::string& out
       json{{"study", study.name}, {"description", study.description}, {"runs", runs}, {"limits", jl}, {"sweeps", js}}
               .dump(2) +
           "\n");
+  std::vector<std::string> targets;
+  for (const auto& f : files) targets.push_back(f->path());
+  io::check_replaceable(targets);
   for (auto& f : files) f->commit();
   return failed;
 }

@@ -141,6 +141,20 @@ double Geometry::max_gauge() const {
   return spec_.gauge + left + right;
 }
 
+std::pair<double, double> Geometry::narrowest_gauge() const {
+  if (file_) return {file_->info().min_gauge_in, units::ft_to_in(file_->info().min_gauge_at_ft - file_->info().first_ft)};
+  double gauge = spec_.gauge, at = 0.0;
+  for (std::size_t i = 0; i < spec_.segments.size(); ++i) {  // inward cusps narrow it at the joints
+    const Segment& g = spec_.segments[i];
+    const double narrowed = spec_.gauge + std::min(0.0, g.cusp_left) + std::min(0.0, g.cusp_right);
+    if (narrowed < gauge) gauge = narrowed, at = starts_[i];
+  }
+  if (random_)
+    for (const TrackSample& t : random_->samples())
+      if (spec_.gauge + t.v[ch_gauge] < gauge) gauge = spec_.gauge + t.v[ch_gauge], at = t.s;
+  return {gauge, at};
+}
+
 std::vector<double> Geometry::joints(bool left, double from, double to) const {
   std::vector<double> out;
   const double length = spec_.rail_length, offset = joint_offset(left);

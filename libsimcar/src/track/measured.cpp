@@ -193,6 +193,10 @@ TrackFileInfo scan_track_csv(std::istream& in, const std::string& name) {
   while (reader.next(t)) {
     const double d = units::in_to_ft(t.s);
     info.max_gauge_in = std::max(info.max_gauge_in, t.v[ch_gauge]);
+    if (reader.rows() == 1 || t.v[ch_gauge] < info.min_gauge_in) {
+      info.min_gauge_in = t.v[ch_gauge];
+      info.min_gauge_at_ft = reader.first_ft() + d;
+    }
     if (reader.rows() > 1) {
       info.min_spacing_ft = std::min(info.min_spacing_ft, d - previous);
       info.max_spacing_ft = std::max(info.max_spacing_ft, d - previous);

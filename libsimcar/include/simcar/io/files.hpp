@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace simcar::io {
 
@@ -18,11 +19,17 @@ std::string read_input_file(const std::string& path, const std::string& what, st
 /// cannot.
 void write_file_whole(const std::string& path, const std::string& content);
 
+/// Before the files of one result are renamed into place: throws OutputError naming the first
+/// of `paths` that a rename could not replace (a folder of that name), so that none is renamed
+/// rather than some.
+void check_replaceable(const std::vector<std::string>& paths);
+
 /// A streamed output file: written to path + ".tmp", renamed by commit(); removed if
 /// destroyed uncommitted.
 class AtomicFile {
  public:
   explicit AtomicFile(const std::string& path);
+  const std::string& path() const { return path_; }
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;

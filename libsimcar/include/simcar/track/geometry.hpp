@@ -163,6 +163,10 @@ class Geometry {
   /// both rails (as if they met), or the geometry file's widest (a random track's gauge
   /// irregularity, a few hundredths of an inch, left out).
   double max_gauge() const;
+  /// The narrowest gauge, in, and where (distance from the track's start, in): the nominal
+  /// gauge narrowed by inward cusps, a random track's gauge irregularity, or a geometry file's
+  /// narrowest gauge. For the check that the wheelset keeps some lateral play everywhere.
+  std::pair<double, double> narrowest_gauge() const;
   /// Distance (ft) of s = 0 in the geometry file's own distance; 0 without a file.
   double origin_ft() const { return file_ ? file_->info().first_ft : 0.0; }
   const MeasuredTrack* measured() const { return file_.get(); }
