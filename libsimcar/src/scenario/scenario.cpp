@@ -409,18 +409,24 @@ bool has_geometry_file(const json& t) {
          !t.at("geometry_file").get<std::string>().empty();
 }
 
+// the first field a geometry file replaces that track `t` gives other than at its default or at
+// the file's layout value (`forced`, geometry_file_layout's); nullptr where there is none
+const char* replaced_given(const json& t, const json& forced) {
+  static const json defaults = to_json(Scenario{}).at("track");
+  for (const char* k : kReplacedByGeometryFile)
+    if (t.contains(k) && t.at(k) != defaults.at(k) && !(forced.contains(k) && t.at(k) == forced.at(k))) return k;
+  return nullptr;
+}
+
 // a scenario file's track.geometry_file: resolved relative to the scenario's folder; the analytic
 // layout it replaces may not be given beside it (an error naming both fields)
 json with_geometry_file(json user, const std::string& source) {
   if (!user.is_object() || !user.contains("track") || !user.at("track").is_object()) return user;
   json& t = user.at("track");
   if (!has_geometry_file(t)) return user;
-  static const json defaults = to_json(Scenario{}).at("track");
-  const json forced = geometry_file_layout(t);
-  for (const char* k : kReplacedByGeometryFile)
-    if (t.contains(k) && t.at(k) != defaults.at(k) && !(forced.contains(k) && t.at(k) == forced.at(k)))
-      throw InputError("track.geometry_file", std::string("a geometry file replaces the analytic track, so track.") + k +
-                                                  " may not be given beside it (in " + source + ")");
+  if (const char* k = replaced_given(t, geometry_file_layout(t)))
+    throw InputError("track.geometry_file", std::string("a geometry file replaces the analytic track, so track.") + k +
+                                                " may not be given beside it (in " + source + ")");
   std::filesystem::path file(t.at("geometry_file").get<std::string>());
   if (file.is_relative()) {
     std::error_code ec;
@@ -447,15 +453,11 @@ void apply_geometry_file(json& doc, const json& user, const std::vector<std::str
                                               " has no effect beside it");
   }
   const json forced = geometry_file_layout(t);
-  if (file_from_set && user.is_object() && user.contains("track") && user.at("track").is_object()) {
-    static const json defaults = to_json(Scenario{}).at("track");
-    const json& ut = user.at("track");
-    for (const char* k : kReplacedByGeometryFile)
-      if (ut.contains(k) && ut.at(k) != defaults.at(k) && !(forced.contains(k) && ut.at(k) == forced.at(k)))
-        throw InputError("--set track.geometry_file", std::string("a geometry file replaces the analytic track, and "
-                                                                  "the scenario file gives track.") +
-                                                          k + ": give the file in a scenario without the analytic layout");
-  }
+  if (file_from_set && user.is_object() && user.contains("track") && user.at("track").is_object())
+    if (const char* k = replaced_given(user.at("track"), forced))
+      throw InputError("--set track.geometry_file", std::string("a geometry file replaces the analytic track, and "
+                                                                "the scenario file gives track.") +
+                                                        k + ": give the file in a scenario without the analytic layout");
   for (auto it = forced.begin(); it != forced.end(); ++it) t[it.key()] = *it;
 }
 
@@ -693,11 +695,9 @@ void validate(const Scenario& s) {
   static const json defaults = to_json(Scenario{}).at("track");
   const json& t = doc.at("track");
   if (has_geometry_file(t)) {
-    const json forced = geometry_file_layout(t);
-    for (const char* k : kReplacedByGeometryFile)
-      if (t.at(k) != defaults.at(k) && !(forced.contains(k) && t.at(k) == forced.at(k)))
-        throw InputError(std::string("track.") + k, "has no effect beside track.geometry_file, which replaces the "
-                                                    "analytic track: leave it at its default (in scenario)");
+    if (const char* k = replaced_given(t, geometry_file_layout(t)))
+      throw InputError(std::string("track.") + k, "has no effect beside track.geometry_file, which replaces the "
+                                                  "analytic track: leave it at its default (in scenario)");
   } else if (t.at("segments").is_array() && !t.at("segments").empty()) {
     for (const char* k : kReplacedBySegments)
       if (t.at(k) != defaults.at(k))
