@@ -61,24 +61,25 @@ std::string text(const json& j, const char* key, const std::string& source, cons
   return j.at(key).get<std::string>();
 }
 
-// an item's "set": dotted path -> JSON text. A file a study file names (a vehicle, geometry or
-// profile file) is relative to the study file's folder, as its scenarios are; the value is
+// the JSON text of a value a study file gives field `key`: a file it names (a vehicle, geometry
+// or profile file) is relative to the study file's folder, as its scenarios are, and is
 // rewritten so (a --set on the command line stays relative to the working folder)
+std::string study_value(const std::string& key, json v, const std::string& source) {
+  const bool file = key == "vehicle" || key == "track.geometry_file" || key == "wheel_rail.wheel_profile_file" ||
+                    key == "wheel_rail.rail_profile_file";
+  if (file && v.is_string() && !v.get<std::string>().empty() && fs::path(v.get<std::string>()).is_relative())
+    v = (fs::path(source).parent_path() / v.get<std::string>()).string();
+  return v.dump();
+}
+
+// an item's "set": dotted path -> JSON text (study_value)
 std::vector<std::pair<std::string, std::string>> sets(const json& j, const std::string& source,
                                                       const std::string& path) {
   std::vector<std::pair<std::string, std::string>> out;
   if (!j.contains("set")) return out;
   const json& s = j.at("set");
   if (!s.is_object()) bad(source, path + ".set", "expected an object of dotted.path: value");
-  for (auto it = s.begin(); it != s.end(); ++it) {
-    json v = *it;
-    const std::string& k = it.key();
-    const bool file = k == "vehicle" || k == "track.geometry_file" || k == "wheel_rail.wheel_profile_file" ||
-                      k == "wheel_rail.rail_profile_file";
-    if (file && v.is_string() && !v.get<std::string>().empty() && fs::path(v.get<std::string>()).is_relative())
-      v = (fs::path(source).parent_path() / v.get<std::string>()).string();
-    out.emplace_back(k, v.dump());
-  }
+  for (auto it = s.begin(); it != s.end(); ++it) out.emplace_back(it.key(), study_value(it.key(), *it, source));
   return out;
 }
 
@@ -255,8 +256,9 @@ Study load_study(const std::string& path) {
         }
         for (std::size_t k = 0; k < axes.size(); ++k) {
           r.varied.push_back(axes[k].first);
-          r.set.emplace_back(axes[k].first, axes[k].second[index[k]]);
-          r.id += "_" + format_value(axes[k].second[index[k]]);
+          const std::string& value = axes[k].second[index[k]];
+          r.set.emplace_back(axes[k].first, study_value(axes[k].first, json::parse(value), path));
+          r.id += "_" + format_value(value);
         }
         // a grid point's id names its values, which can be long (a list of track segments):
         // past kMaxId its end gives way to a hash of the whole, so that it stays unique
