@@ -116,7 +116,7 @@ EnvelopeVariable envelope_variable(const std::string& name, const Scenario& base
     // §5.6, §6.1.5: sinusoidal alignment of both rails at constant gauge
     v.field = "track.sine_double_amplitude_in";
     v.wavelength_ft = base.track.sine_wavelength_ft;
-    if (name.size() > 9) {
+    if (name.size() >= 9) {  // "sinusoid:" with no W is refused as a bad W
       const std::string w = name.substr(9);
       double x = 0;
       const auto r = std::from_chars(w.data(), w.data() + w.size(), x);
@@ -316,8 +316,11 @@ void validate_envelope_spec(const EnvelopeSpec& spec) {
   std::set<std::string> ids;
   for (const auto& name : spec.variables) {
     const EnvelopeVariable v = envelope_variable(name, base);
-    if (!seen.insert(name).second || !ids.insert(file_id(name, 0, 0)).second)
-      throw InputError("--vars", "'" + name + "' is named twice");
+    // one variable under two names (sinusoid, sinusoid:39 and sinusoid:39.0 on a 39 ft scenario)
+    // is one search made twice
+    const std::string same = v.field + " " + num(v.wavelength_ft);
+    if (!seen.insert(name).second || !ids.insert(file_id(name, 0, 0)).second || !seen.insert(same).second)
+      throw InputError("--vars", "'" + name + "' is named twice (or is the same variable as another)");
     if (v.name == "gauge" && !(base.track.gauge_min_in < 60.0))
       throw InputError("--vars", "gauge: the scenario's minimum gauge leaves no range below 60 in");
     if (v.name == "alignment" && base.track.perturbed_rail_lengths < 1)
