@@ -732,11 +732,11 @@ std::string envelope_csv_text(const EnvelopeResult& r) {
 
 std::string envelope_table_text(const EnvelopeResult& r) {
   std::ostringstream o;
-  const auto f = [](const std::optional<double>& v, int digits) {
+  const auto f = [](const std::optional<double>& v, int digits) {  // to_chars: a '.' in any locale
     if (!v) return std::string("-");
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.*f", digits, *v);
-    return std::string(buf);
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, *v, std::chars_format::fixed, digits);
+    return std::string(buf, r.ptr);
   };
   char line[256];
   std::snprintf(line, sizeof line, "  %-12s %5s %9s %6s  %-34s %s\n", "variable", "curve", "limit, in", "at mph",
@@ -744,7 +744,8 @@ std::string envelope_table_text(const EnvelopeResult& r) {
   o << line;
   for (const auto& c : r.cells) {
     const std::string limit = (c.safe && !c.trips ? ">=" : "") + f(c.limit, 3);
-    std::snprintf(line, sizeof line, "  %-12s %5g %9s %6s  %-34s", c.variable.name.c_str(), c.curve_deg, limit.c_str(),
+    std::snprintf(line, sizeof line, "  %-12s %5s %9s %6s  %-34s", c.variable.name.c_str(), num(c.curve_deg).c_str(),
+                  limit.c_str(),
                   f(c.governing_speed, 1).c_str(), (c.error.empty() ? joined(c.tripped_by, ",") : "FAILED").c_str());
     o << line;
     for (const auto& v : c.classes) {

@@ -535,9 +535,15 @@ std::string to_table(const CheckResult& r) {
   std::snprintf(buf, sizeof buf, "%-24s %-30s %-6s %12s %12s %10s %9s\n", "kind", "rule", "rail", "from ft", "to ft",
                 "value in", "limit in");
   out += buf;
+  const auto fixed = [](double v, int digits) {  // to_chars: a '.' whatever the program's locale
+    char b[64];
+    const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::fixed, digits);
+    return std::string(b, r.ptr);
+  };
   for (const Exception& e : r.exceptions) {
-    std::snprintf(buf, sizeof buf, "%-24s %-30s %-6s %12.2f %12.2f %10.3f %9.3f\n", e.kind.c_str(), e.rule.c_str(),
-                  e.rail.empty() ? "-" : e.rail.c_str(), e.from_ft, e.to_ft, e.value_in, e.limit_in);
+    std::snprintf(buf, sizeof buf, "%-24s %-30s %-6s %12s %12s %10s %9s\n", e.kind.c_str(), e.rule.c_str(),
+                  e.rail.empty() ? "-" : e.rail.c_str(), fixed(e.from_ft, 2).c_str(), fixed(e.to_ft, 2).c_str(),
+                  fixed(e.value_in, 3).c_str(), fixed(e.limit_in, 3).c_str());
     out += buf;
   }
   return out;
