@@ -208,17 +208,20 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   // the scenario's own gauge is checked on loading (App. B.3.7: some lateral play); a random
   // track's irregularity, a geometry file or inward cusps can narrow it below that further on,
   // where the run would fail without saying why
-  if (const auto [narrow, at] = prepared.geometry.narrowest_gauge(); !(prepared.wheel_rail.semi_clearance(narrow) > 0.0))
-    throw InputError(!s.track.geometry_file.empty() ? "track.geometry_file"
-                     : s.track.random               ? "track.random"
-                                                    : "track.segments",
+  if (const auto [narrow, at] = prepared.geometry.narrowest_gauge(); !(prepared.wheel_rail.semi_clearance(narrow) > 0.0)) {
+    const bool file = !s.track.geometry_file.empty(), random = !file && s.track.random.has_value();
+    throw InputError(file ? "track.geometry_file" : random ? "track.random" : "track.segments",
                      "the gauge narrows to " + detail::format_number(narrow) + " in at " +
                          detail::format_number(units::in_to_ft(at)) +
                          " ft, where the wheelset has no lateral play: the wheel/rail pair needs a gauge above " +
                          detail::format_number(prepared.wheel_rail.reference_gauge -
                                                2.0 * prepared.wheel_rail.semi_clearance_at_reference_gauge) +
-                         " in (a wider track.gauge_min_in, or for random track a smaller track.random.scale or "
-                         "track.random.gauge = false)");
+                         " in" +
+                         (file     ? ""
+                          : random ? " (a wider track.gauge_min_in, a smaller track.random.scale, or "
+                                     "track.random.gauge = false)"
+                                   : " (smaller inward cusps, or a wider track.gauge_min_in)"));
+  }
   integrate::Course course = prepared.course();
   course.start = options.start_in;
   const double end = run_end_in(s, prepared.geometry);
