@@ -735,8 +735,8 @@ std::string envelope_table_text(const EnvelopeResult& r) {
   const auto f = [](const std::optional<double>& v, int digits) {  // to_chars: a '.' in any locale
     if (!v) return std::string("-");
     char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, *v, std::chars_format::fixed, digits);
-    return std::string(buf, r.ptr);
+    const auto end = std::to_chars(buf, buf + sizeof buf, *v, std::chars_format::fixed, digits).ptr;
+    return std::string(buf, end);
   };
   char line[256];
   std::snprintf(line, sizeof line, "  %-12s %5s %9s %6s  %-34s %s\n", "variable", "curve", "limit, in", "at mph",

@@ -537,8 +537,8 @@ std::string to_table(const CheckResult& r) {
   out += buf;
   const auto fixed = [](double v, int digits) {  // to_chars: a '.' whatever the program's locale
     char b[64];
-    const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::fixed, digits);
-    return std::string(b, r.ptr);
+    const auto end = std::to_chars(b, b + sizeof b, v, std::chars_format::fixed, digits).ptr;
+    return std::string(b, end);
   };
   for (const Exception& e : r.exceptions) {
     std::snprintf(buf, sizeof buf, "%-24s %-30s %-6s %12s %12s %10s %9s\n", e.kind.c_str(), e.rule.c_str(),
