@@ -756,8 +756,9 @@ std::vector<double> design_times(const Course& c, double duration) {
   std::vector<double> out;
   if (c.speed <= 0.0) return out;
   const double a = c.car.half_wheelbase, lt = c.car.truck_semi_spacing;
+  const std::vector<double> knots = c.track->design_knots();
   for (double behind : {0.0, 2.0 * a, 2.0 * lt, 2.0 * (a + lt), a, a + 2.0 * lt, a + lt})
-    for (double k : c.track->design_knots()) {
+    for (double k : knots) {
       const double t = (k + behind - c.start) / c.speed;
       if (t > 0.0 && t < duration) out.push_back(t);
     }

@@ -214,8 +214,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
                      "the gauge narrows to " + detail::format_number(narrow) + " in at " +
                          detail::format_number(units::in_to_ft(at)) +
                          " ft, where the wheelset has no lateral play: the wheel/rail pair needs a gauge above " +
-                         detail::format_number(prepared.wheel_rail.reference_gauge -
-                                               2.0 * prepared.wheel_rail.semi_clearance_at_reference_gauge) +
+                         detail::format_number(prepared.wheel_rail.no_play_gauge()) +
                          " in" +
                          (file     ? ""
                           : random ? " (a wider track.gauge_min_in, a smaller track.random.scale, or "

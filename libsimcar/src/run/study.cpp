@@ -1021,8 +1021,9 @@ std::vector<std::string> write_tables(const Study& study, const std::string& out
                                       const std::vector<json>& limit_rows, const std::vector<json>& sweep_rows) {
   const output::MeasureTracker names;
   std::ostringstream csv;
+  const std::vector<std::string> varied = varied_fields(study);
   csv << "id,status";
-  for (const auto& k : varied_fields(study)) csv << ',' << csv_field(k);
+  for (const auto& k : varied) csv << ',' << csv_field(k);
   for (const Parameter& p : parameter_columns()) csv << ',' << p.column;
   csv << ",peak_axle1_left_lateral_force_lbf";
   for (const auto& m : names.measures())
@@ -1030,7 +1031,6 @@ std::vector<std::string> write_tables(const Study& study, const std::string& out
   csv << ",derailed_at_ft,error\n";
   std::vector<std::string> failed;
   json runs = json::array();
-  const std::vector<std::string> varied = varied_fields(study);
   for (std::size_t i = 0; i < run_rows.size(); ++i) {
     const StudyRun& r = study.runs[i];
     csv << table_row(r, run_rows[i], run_csv[i], varied);

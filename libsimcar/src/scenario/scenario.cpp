@@ -345,7 +345,7 @@ void check_together(const Scenario& s, const Reader& r) {
     r.fail("track.gauge_min_in",
            "value " + detail::format_number(ts.gauge_min_in) + " in leaves the wheelset no lateral play (semi-clearance " +
                detail::format_number(cr) + " in); the wheel/rail pair needs a gauge above " +
-               detail::format_number(s.wheel_rail.reference_gauge - 2.0 * s.wheel_rail.semi_clearance_at_reference_gauge) +
+               detail::format_number(s.wheel_rail.no_play_gauge()) +
                " in");
 }
 
@@ -409,10 +409,16 @@ bool has_geometry_file(const json& t) {
          !t.at("geometry_file").get<std::string>().empty();
 }
 
+// the default scenario's track group, against which the layouts' replaced fields are compared
+const json& default_track() {
+  static const json track = to_json(Scenario{}).at("track");
+  return track;
+}
+
 // the first field a geometry file replaces that track `t` gives other than at its default or at
 // the file's layout value (`forced`, geometry_file_layout's); nullptr where there is none
 const char* replaced_given(const json& t, const json& forced) {
-  static const json defaults = to_json(Scenario{}).at("track");
+  const json& defaults = default_track();
   for (const char* k : kReplacedByGeometryFile)
     if (t.contains(k) && t.at(k) != defaults.at(k) && !(forced.contains(k) && t.at(k) == forced.at(k))) return k;
   return nullptr;
@@ -488,7 +494,7 @@ void check_segments_alone(const json& user, const std::vector<std::string>& sets
     const json& t = user.at("track");
     // a value equal to the default is the document of a whole scenario (to_json_string's), not a
     // layout given twice
-    static const json defaults = to_json(Scenario{}).at("track");
+    const json& defaults = default_track();
     file_segments = t.contains("segments") && t.at("segments").is_array() && !t.at("segments").empty();
     if (file_segments)
       for (const char* k : kReplacedBySegments)
@@ -535,7 +541,7 @@ Scenario parse_document(const json& given, const std::string& source, const std:
   // segments set on the command line replace a file's layout: its fields, which have no effect
   // now, go back to their defaults (so the scenario as run says what ran)
   if (doc.at("track").at("segments").is_array() && !doc.at("track").at("segments").empty()) {
-    static const json defaults = to_json(Scenario{}).at("track");
+    const json& defaults = default_track();
     for (const char* k : kReplacedBySegments) doc.at("track")[k] = defaults.at(k);
   }
   return from_json(doc, r);
@@ -692,7 +698,7 @@ void validate(const Scenario& s) {
   check_utf8(doc, "");
   // the layouts that replace the analytic track, as the reader leaves them: the fields they
   // replace at their defaults (or, beside a geometry file, at its layout's values)
-  static const json defaults = to_json(Scenario{}).at("track");
+  const json& defaults = default_track();
   const json& t = doc.at("track");
   if (has_geometry_file(t)) {
     if (const char* k = replaced_given(t, geometry_file_layout(t)))

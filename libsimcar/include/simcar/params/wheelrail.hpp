@@ -60,6 +60,9 @@ struct WheelRailParams {
   double semi_clearance(double gauge_in) const {
     return semi_clearance_at_reference_gauge + 0.5 * (gauge_in - reference_gauge);
   }
+  /// The gauge at which CR is 0: the wheelset has no lateral play there, and a track must be
+  /// wider everywhere.
+  double no_play_gauge() const { return reference_gauge - 2.0 * semi_clearance_at_reference_gauge; }
 };
 
 /// §3.3.1: F11 and F22 are given at the car's static wheel load V_static, and the creep force
